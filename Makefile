@@ -1,0 +1,36 @@
+# Cohesive powders under isotropic loads (Gilabert, Roux & Castellanos 2008) with YADE.
+#
+#   make test        set-up (Debian packages, YADE + plugin build) and the test suite
+#   make yade        only the set-up; rebuilds what changed in custom-law-cpp/
+#   make which-yade  absolute path of the project's yade (the one with the plugin)
+#
+# The YADE build lives in .yade/ of this clone; the verified source tarball and
+# the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
+
+SHELL        := /bin/bash
+PYTHON       := /usr/bin/python3
+YADE_PREFIX  := $(CURDIR)/.yade/install
+YADE         := $(YADE_PREFIX)/bin/yade
+STAMP        := .yade/deps.stamp
+PLUGIN_SRC   := $(wildcard custom-law-cpp/*.hpp custom-law-cpp/*.cpp) custom-law-cpp/build-yade.sh custom-law-cpp/fetch-yade-source.sh
+
+.PHONY: deps yade which-yade test clean-build
+
+deps: $(STAMP)
+$(STAMP): custom-law-cpp/install-deps.sh
+	custom-law-cpp/install-deps.sh
+	@mkdir -p .yade && touch $@
+
+yade: $(YADE)
+$(YADE): $(STAMP) $(PLUGIN_SRC)
+	custom-law-cpp/build-yade.sh
+	@touch $@
+
+which-yade:
+	@echo $(YADE)
+
+test: $(YADE)
+	$(PYTHON) -m pytest -q tests
+
+clean-build:
+	rm -rf .yade

@@ -1,0 +1,249 @@
+#include "CohPowder.hpp"
+#include "CohPowderLaw.hpp"
+#include <core/InteractionLoop.hpp>
+#include <core/Omega.hpp>
+#include <core/Scene.hpp>
+#include <pkg/common/Bo1_Aabb.hpp>
+#include <pkg/common/Collider.hpp>
+#include <pkg/common/Sphere.hpp>
+#include <pkg/dem/Ig2_Sphere_Sphere_ScGeom.hpp>
+#include <sstream>
+
+namespace yade {
+
+YADE_PLUGIN((CohPowderMat)(CohPowderPhys)(Ip2_CohPowderMat_CohPowderMat_CohPowderPhys)(Law2_ScGeom_CohPowderPhys_Planar)(CohPowderLaw)(CohPowderGuard));
+
+namespace {
+	// runtime_error: YADE's simulation loop passes it on to Python as a RuntimeError
+	[[noreturn]] void refuse(const std::string& who, const std::string& what) { throw std::runtime_error(who + ": " + what); }
+	std::string str(Real x)
+	{
+		std::ostringstream o;
+		o << x;
+		return o.str();
+	}
+}
+
+// ---------------------------------------------------------------- material
+
+void CohPowderMat::postLoad(CohPowderMat&)
+{
+	auto refuse = [](const std::string& what) { throw std::invalid_argument("CohPowderMat: " + what); }; // ValueError in Python
+	if (!(kn > 0)) refuse("kn must be > 0 (got " + str(kn) + ")");
+	if (!(kt >= 0)) refuse("kt must be >= 0 (got " + str(kt) + ")");
+	if (!(mu >= 0)) refuse("mu must be >= 0 (got " + str(mu) + ")");
+	if (!(f0 >= 0)) refuse("f0 must be >= 0 (got " + str(f0) + ")");
+	if (!(d0 > 0)) refuse("d0 must be > 0 (got " + str(d0) + ")");
+	if (!(eN > 0 && eN <= 1)) refuse("eN must be in (0, 1] (got " + str(eN) + ")");
+	if (!(kr >= 0)) refuse("kr must be >= 0 (got " + str(kr) + ")");
+	if (!(muR >= 0)) refuse("muR must be >= 0 (got " + str(muR) + ")");
+	if (!(density > 0)) refuse("density must be > 0 (got " + str(density) + ")");
+}
+
+// ---------------------------------------------------------------- Ip2
+
+void Ip2_CohPowderMat_CohPowderMat_CohPowderPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I)
+{
+	if (I->phys) return;
+	const auto& a    = static_cast<const CohPowderMat&>(*m1);
+	const auto& b    = static_cast<const CohPowderMat&>(*m2);
+	auto        mean = [](Real x, Real y) { return (x + y) / 2; };
+	auto        phys = shared_ptr<CohPowderPhys>(new CohPowderPhys);
+
+	phys->kn                     = mean(a.kn, b.kn);
+	phys->ks                     = mean(a.kt, b.kt);
+	phys->tangensOfFrictionAngle = mean(a.mu, b.mu);
+	phys->f0                     = mean(a.f0, b.f0);
+	phys->d0                     = mean(a.d0, b.d0);
+	phys->muR                    = mean(a.muR, b.muR);
+	phys->kr                     = phys->muR > 0 ? mean(a.kr, b.kr) : 0;
+	if (phys->kr == 0) phys->muR = 0;
+
+	const Real mass1       = Body::byId(I->getId1(), scene)->state->mass;
+	const Real mass2       = Body::byId(I->getId2(), scene)->state->mass;
+	const Real reducedMass = mass1 * mass2 / (mass1 + mass2);
+	phys->cn               = cohpowder::dampingCoefficient(mean(a.eN, b.eN), reducedMass, phys->kn);
+	I->phys                = phys;
+}
+
+// ---------------------------------------------------------------- Law2
+
+bool Law2_ScGeom_CohPowderPhys_Planar::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	const auto& geom = static_cast<const ScGeom&>(*ig);
+	auto&       phys = static_cast<CohPowderPhys&>(*ip);
+	const Real  h    = -geom.penetrationDepth;
+	const bool  contact = h < 0;
+	if (!contact && !(h < phys.d0 && phys.f0 > 0)) return false; // out of range: erase (Ig2 keeps real interactions otherwise)
+
+	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
+	const State&     s1  = *Body::byId(id1, scene)->state;
+	const State&     s2  = *Body::byId(id2, scene)->state;
+	const Vector3r&  n   = geom.normal;
+	const Vector3r   t(-n[1], n[0], 0); // e_z x n
+
+	Real hDot = 0;
+	if (contact && phys.cn > 0) {
+		Vector3r dv = s2.vel - s1.vel; // velocities at t - dt/2 (leapfrog)
+		if (scene->isPeriodic) dv += scene->cell->intrShiftVel(I->cellDist);
+		const Real u = n.dot(dv);
+		hDot         = phys.isContact ? cohpowder::gapRateAtStep(u, phys.gapRate) : u;
+		phys.gapRate = u;
+	}
+	const cohpowder::NormalForce fN = cohpowder::normalForce(h, hDot, phys.kn, phys.f0, phys.d0, phys.cn);
+
+	cohpowder::SpringSlider tang, roll;
+	if (contact) {
+		tang = cohpowder::tangentialForce(phys.ft, phys.ks, geom.shearIncrement().dot(t), phys.tangensOfFrictionAngle, fN.elastic);
+		if (phys.kr > 0) roll = cohpowder::rollingMoment(phys.rollingMoment, phys.kr, (s2.angVel[2] - s1.angVel[2]) * scene->dt, phys.muR, fN.elastic);
+	}
+
+	phys.gap           = h;
+	phys.isContact     = contact;
+	phys.fnElastic     = fN.elastic;
+	phys.fnAdhesive    = fN.adhesive;
+	phys.fnViscous     = fN.viscous;
+	phys.fn            = fN.total();
+	phys.ft            = tang.value;
+	phys.isSliding     = tang.yielded;
+	phys.rollingMoment = roll.value;
+	phys.isRolling     = roll.yielded;
+	phys.normalForce   = phys.fn * n;
+	phys.shearForce    = phys.ft * t;
+
+	const Vector3r force = phys.normalForce + phys.shearForce; // on body 2
+	const Real     arm1 = geom.radius1 + h / 2, arm2 = geom.radius2 + h / 2;
+	scene->forces.addForce(id1, -force);
+	scene->forces.addForce(id2, force);
+	scene->forces.addTorque(id1, Vector3r(0, 0, -arm1 * phys.ft - phys.rollingMoment));
+	scene->forces.addTorque(id2, Vector3r(0, 0, -arm2 * phys.ft + phys.rollingMoment));
+	return true;
+}
+
+// ---------------------------------------------------------------- plain equations for Python
+
+py::tuple CohPowderLaw::normalForce(Real h, Real hDot, Real kn, Real f0, Real d0, Real cn)
+{
+	const auto f = cohpowder::normalForce(h, hDot, kn, f0, d0, cn);
+	return py::make_tuple(f.elastic, f.adhesive, f.viscous);
+}
+py::tuple CohPowderLaw::tangentialForce(Real t, Real kt, Real dut, Real mu, Real fnElastic)
+{
+	const auto s = cohpowder::tangentialForce(t, kt, dut, mu, fnElastic);
+	return py::make_tuple(s.value, s.yielded);
+}
+py::tuple CohPowderLaw::rollingMoment(Real g, Real kr, Real dtheta, Real muR, Real fnElastic)
+{
+	const auto s = cohpowder::rollingMoment(g, kr, dtheta, muR, fnElastic);
+	return py::make_tuple(s.value, s.yielded);
+}
+Real CohPowderLaw::dampingCoefficient(Real eN, Real reducedMass, Real kn) { return cohpowder::dampingCoefficient(eN, reducedMass, kn); }
+Real CohPowderLaw::maxStiffness(Real kn, Real kt, Real kr, Real rMin) { return cohpowder::maxStiffness(kn, kt, kr, rMin); }
+Real CohPowderLaw::timeStep(Real safety, Real mMin, Real rMin, Real kn, Real kt, Real kr) { return cohpowder::timeStep(safety, mMin, rMin, kn, kt, kr); }
+
+// ---------------------------------------------------------------- guard
+
+void CohPowderGuard::action()
+{
+	if (lastCheck >= 0 && scene->iter - lastCheck < checkPeriod) return;
+	lastCheck = scene->iter;
+	checkScene();
+	checkMotion();
+}
+
+void CohPowderGuard::checkScene()
+{
+	const std::string who = "CohPowderGuard";
+	Real              mMin = std::numeric_limits<Real>::infinity(), rMin = mMin, knMax = 0, ktMax = 0, krMax = 0, d0Max = 0;
+	bool              adhesive = false, first = true;
+	Real              z0       = 0;
+	const unsigned    planar   = State::DOF_Z | State::DOF_RX | State::DOF_RY;
+	for (const auto& b : *scene->bodies) {
+		if (!b) continue;
+		const auto* mat = dynamic_cast<const CohPowderMat*>(b->material.get());
+		if (!mat) continue;
+		const auto* sphere = dynamic_cast<const Sphere*>(b->shape.get());
+		const auto  id     = std::to_string(b->getId());
+		if (!sphere) refuse(who, "body " + id + " has a CohPowderMat but is not a Sphere (a disk)");
+		const State& s = *b->state;
+		const Real   r = sphere->radius;
+		if ((s.blockedDOFs & planar) != planar) refuse(who, "body " + id + " is not constrained to the xy plane: its blockedDOFs must include 'zXY'");
+		if (first) z0 = s.pos[2];
+		first = false;
+		if (math::abs(s.pos[2] - z0) > 1e-9 * r) refuse(who, "body " + id + " lies off the plane z = " + str(z0));
+		const Real diskMass = mat->density * Mathr::PI * r * r;
+		if (math::abs(s.mass - diskMass) > 1e-9 * diskMass)
+			refuse(who, "body " + id + " has mass " + str(s.mass) + ", not the disk mass density*pi*r^2 = " + str(diskMass));
+		const Real diskInertia = s.mass * r * r / 2;
+		if (math::abs(s.inertia[2] - diskInertia) > 1e-9 * diskInertia)
+			refuse(who, "body " + id + " has inertia " + str(s.inertia[2]) + " about z, not the disk inertia m r^2/2 = " + str(diskInertia));
+		mMin = math::min(mMin, s.mass);
+		rMin = math::min(rMin, r);
+		knMax = math::max(knMax, mat->kn);
+		ktMax = math::max(ktMax, mat->kt);
+		if (mat->muR > 0) krMax = math::max(krMax, mat->kr);
+		if (mat->f0 > 0) {
+			adhesive = true;
+			d0Max    = math::max(d0Max, mat->d0);
+		}
+	}
+	if (first) return; // no body of this law
+	const Real kMax = cohpowder::maxStiffness(knMax, ktMax, krMax, rMin);
+	timeStepRule    = sqrt(mMin / kMax);
+	if (!(scene->dt <= maxSafety * timeStepRule))
+		refuse(who,
+		       "time step " + str(scene->dt) + " breaks the rule dt <= " + str(maxSafety) + " sqrt(m_min/K_max) = " + str(maxSafety * timeStepRule)
+		               + " (m_min = " + str(mMin) + ", K_max = " + str(kMax) + "; see CohPowderLaw.timeStep)");
+
+	if (!adhesive) return;
+	const Real needed = 1 + d0Max / (2 * rMin);
+	for (const auto& e : scene->engines) {
+		if (const auto* loop = dynamic_cast<const InteractionLoop*>(e.get())) {
+			for (const auto& f : loop->geomDispatcher->functors)
+				if (const auto* ig2 = dynamic_cast<const Ig2_Sphere_Sphere_ScGeom*>(f.get()))
+					if (ig2->interactionDetectionFactor < needed)
+						refuse(who,
+						       "adhesion range D0 = " + str(d0Max) + " needs Ig2_Sphere_Sphere_ScGeom.interactionDetectionFactor >= 1 + D0/(2 r_min) = "
+						               + str(needed) + " (got " + str(ig2->interactionDetectionFactor) + ")");
+		}
+		if (const auto* collider = dynamic_cast<const Collider*>(e.get())) {
+			for (const auto& f : collider->boundDispatcher->functors)
+				if (const auto* bo1 = dynamic_cast<const Bo1_Sphere_Aabb*>(f.get()))
+					if (bo1->aabbEnlargeFactor < needed)
+						refuse(who,
+						       "adhesion range D0 = " + str(d0Max) + " needs Bo1_Sphere_Aabb.aabbEnlargeFactor >= 1 + D0/(2 r_min) = " + str(needed)
+						               + " (got " + str(bo1->aabbEnlargeFactor) + ")");
+		}
+	}
+}
+
+void CohPowderGuard::checkMotion() const
+{
+	const std::string who = "CohPowderGuard";
+	Matrix3r          velGrad = Matrix3r::Zero();
+	if (scene->isPeriodic) {
+		const Matrix3r& h = scene->cell->hSize;
+		if (!h.allFinite() || !(h.determinant() > 0))
+			throw std::runtime_error(who + ": the periodic cell diverged or collapsed at iteration " + std::to_string(scene->iter));
+		velGrad = scene->cell->velGrad;
+	}
+	Real kinetic = 0;
+	long n       = 0;
+	for (const auto& b : *scene->bodies) {
+		if (!b || !dynamic_cast<const CohPowderMat*>(b->material.get())) continue;
+		const State& s = *b->state;
+		if (!s.pos.allFinite() || !s.vel.allFinite() || !s.angVel.allFinite())
+			throw std::runtime_error(
+			        who + ": body " + std::to_string(b->getId()) + " has a non-finite position or velocity at iteration " + std::to_string(scene->iter)
+			        + " (the run diverged)");
+		const Vector3r v = s.vel - velGrad * s.pos;
+		kinetic += 0.5 * (s.mass * v.squaredNorm() + s.inertia[2] * s.angVel[2] * s.angVel[2]);
+		++n;
+	}
+	if (n > 0 && kinetic / n > maxKineticEnergy)
+		throw std::runtime_error(
+		        who + ": kinetic energy per grain " + str(kinetic / n) + " exceeds maxKineticEnergy = " + str(maxKineticEnergy) + " at iteration "
+		        + std::to_string(scene->iter) + " (the run diverged)");
+}
+
+} // namespace yade
