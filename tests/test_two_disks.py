@@ -26,6 +26,16 @@ def test_force_gap_curve_in_a_scene_matches_the_law():
         assert p.normalForce.dot(Vector3(1, 0, 0)) == pytest.approx(p.fn)
 
 
+@pytest.mark.parametrize("r1,r2", [(0.25, 0.25), (0.25, 0.5), (0.5, 0.5)])
+def test_every_pair_closer_than_d0_interacts(r1, r2):
+    law = ContactLaw()
+    i1, i2 = td.pair(law, 0.999 * law.d0_over_a, r1=r1, r2=r2)  # detection factor from the smaller radius
+    td.steps(1)
+    p = td.phys(i1, i2)
+    assert p is not None and not p.isContact
+    assert p.fnAdhesive == pytest.approx(-law.f0 * 1e-3, rel=1e-3)
+
+
 def test_free_pair_at_rest_settles_at_the_equilibrium_overlap_with_zero_force():
     law = ContactLaw()
     i1, i2 = td.pair(law, 0.0)

@@ -20,6 +20,11 @@ from dataclasses import dataclass
 #: mass per unit area that gives m = 1 to a disk of diameter a = 1
 DENSITY = 4.0 / math.pi
 
+#: default safety factor c of the time-step rule dt = c sqrt(m_min / K_max); the
+#: plugin's CohPowderGuard refuses c above its maxSafety (0.3).  At c = 0.1 a
+#: binary collision restitutes e_N within 5% for e_N = 0.015 (tests/test_two_disks.py).
+DT_SAFETY = 0.1
+
 
 class ParameterError(ValueError):
     """A parameter is unknown or out of its range."""
@@ -109,8 +114,10 @@ class ContactLaw:
             return 1.0
         return (1.0 + self.d0_over_a / (2.0 * r_min)) * (1.0 + 1e-6)
 
-    def time_step(self, safety: float, r_min: float) -> float:
+    def time_step(self, safety: float = DT_SAFETY, r_min: float = 0.25) -> float:
         """dt = safety * sqrt(m_min / K_max), K_max = max(K_N, 3 K_T, 2 K_R / r_min^2).
+
+        r_min defaults to a/4, the smallest radius of diameters uniform in [a/2, a].
 
         m_min = DENSITY pi r_min^2 is the mass of the smallest disk.  Same rule as
         CohPowderLaw.timeStep in the plugin (written again here so that it can
