@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from yade import O, Matrix3, Vector3
+from yade import O, Vector3
 
 import scene
 import twodisks as td
@@ -19,8 +19,7 @@ def dense_packing(law, n_side=10, seed=1, safety=0.1, spacing=0.79):
     """
     rng = np.random.default_rng(seed)
     row = spacing * math.sqrt(3) / 2
-    O.periodic = True
-    O.cell.hSize = Matrix3(n_side * spacing, 0, 0, 0, n_side * row, 0, 0, 0, 2.5)
+    scene.periodic_cell(n_side * spacing, n_side * row)
     mat = scene.material(law)
     radii = rng.uniform(0.25, 0.5, n_side * n_side)
     for k, (i, j) in enumerate((i, j) for j in range(n_side) for i in range(n_side)):

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 
-from yade import O, utils
+from yade import Matrix3, O, utils
 from yade.wrapper import (
     Bo1_Sphere_Aabb,
     CohPowderGuard,
@@ -65,3 +65,32 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
 
 def disk_mass(radius: float) -> float:
     return DENSITY * math.pi * radius**2
+
+
+#: out-of-plane cell length [a].  YADE's periodic collider and PeriTriaxController
+#: refuse a cell shorter than 2.1 times the largest body span in any direction,
+#: z included (a sphere of diameter a spans a); it only enters stress conversions.
+OUT_OF_PLANE = 2.5
+
+
+def periodic_cell(l1: float, l2: float) -> None:
+    """A rectangular periodic cell L1 x L2 in the plane (and OUT_OF_PLANE along z)."""
+    O.periodic = True
+    O.cell.hSize = Matrix3(l1, 0, 0, 0, l2, 0, 0, 0, OUT_OF_PLANE)
+
+
+def stress_2d():
+    """The 2D stress tensor (force per unit length), compression positive, as a 2x2 list.
+
+    YADE's getStress divides sum(F2 (x) (x1 - x2)) by the cell volume L1 L2 Lz and
+    counts tension positive; Eq. 2 of the paper divides sum(F_ij (x) r_ij) by the
+    area L1 L2, compression positive: sigma_2D = -Lz sigma_YADE.
+    """
+    s = utils.getStress()
+    lz = O.cell.hSize[2, 2]
+    return [[-lz * s[i, j] for j in range(2)] for i in range(2)]
+
+
+def yade_stress(p_2d: float) -> float:
+    """The YADE (3D, tension positive) stress that stands for the 2D pressure p_2d."""
+    return -p_2d / O.cell.hSize[2, 2]
