@@ -13,7 +13,6 @@ of inertia (mass) d^2 / 8 about z.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -134,10 +133,45 @@ class ContactLaw:
         return math.sqrt(self.f0 * self.d0_over_a)
 
 
-def from_mapping(cls, values: dict):
-    """Build the dataclass cls from a mapping, refusing unknown names."""
-    names = {f.name for f in dataclasses.fields(cls)}
-    unknown = sorted(set(values) - names)
-    if unknown:
-        raise ParameterError(f"unknown {cls.__name__} parameter(s): {', '.join(unknown)}; known: {', '.join(sorted(names))}")
-    return cls(**values)
+PREPARATIONS = ("type1", "type2", "cohesionless")
+
+
+@dataclass(frozen=True)
+class Preparation:
+    """How the initial equilibrated sample is made (section II C, Table II).
+
+    kind            type1: velocities zeroed, pressure control started;
+                    type2: Maxwellian velocities, aggregation in a fixed cell first;
+                    cohesionless: F0 = 0, compressed to P/K_N = first_pressure.
+    n               number of disks (Table II: 1400, 5600, 10976).
+    seed            seed of the random fluid and velocities.
+    phi_i           solid fraction of the initial hard-disk fluid.
+    v0_over_vstar   type 2 only: mean quadratic velocity V0 over V* = sqrt(F0 D0) (Eq. 3).
+    first_pressure  the lowest pressure: P* = a P / F0 (cohesive), P / K_N (cohesionless);
+                    None means the paper's value (0.01, or 1e-5 without cohesion).
+    """
+
+    kind: str = "type2"
+    n: int = 1400
+    seed: int = 1
+    phi_i: float = 0.36
+    v0_over_vstar: float = 9.5
+    first_pressure: float | None = None
+
+    def __post_init__(self) -> None:
+        _check(self.kind in PREPARATIONS, f"kind must be one of {', '.join(PREPARATIONS)}, got {self.kind!r}")
+        _check(isinstance(self.n, int) and self.n >= 2, f"n must be an integer >= 2, got {self.n!r}")
+        _check(isinstance(self.seed, int) and self.seed >= 0, f"seed must be an integer >= 0, got {self.seed!r}")
+        _check(0 < self.phi_i < 0.5, f"phi_i must be in (0, 0.5), got {self.phi_i}")
+        _check(self.v0_over_vstar > 0, f"v0_over_vstar must be > 0, got {self.v0_over_vstar}")
+        if self.first_pressure is None:
+            object.__setattr__(self, "first_pressure", 1e-5 if self.kind == "cohesionless" else 0.01)
+        _check(self.first_pressure > 0, f"first_pressure must be > 0, got {self.first_pressure}")
+
+
+def check_consistent(law: ContactLaw, prep: Preparation) -> None:
+    """Pairs of parameters that contradict each other."""
+    if prep.kind == "cohesionless":
+        _check(not law.cohesive, "kind 'cohesionless' needs cohesive = False")
+    else:
+        _check(law.cohesive, f"kind {prep.kind!r} needs cohesive = True (the cohesionless preparation is kind 'cohesionless')")

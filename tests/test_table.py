@@ -1,0 +1,52 @@
+"""Parameter tables: good rows parse to the paper's parameters, bad rows are refused by line and column."""
+import pytest
+
+from params import ContactLaw, Preparation
+from table import TableError, check_table
+
+
+def write(tmp_path, text):
+    p = tmp_path / "study.table"
+    p.write_text(text)
+    return p
+
+
+def test_a_table_parses_into_parameters_with_the_papers_defaults(tmp_path):
+    p = write(tmp_path, """
+# the main series, two rows
+description kind      n    seed mur_over_a cohesive
+t2RR        'type2'   400  1    0.005      True     # type 2 with RR
+free        'cohesionless' 400 2 0        False
+""")
+    (law1, prep1), (law2, prep2) = check_table(p)
+    assert law1 == ContactLaw(mur_over_a=0.005) and prep1 == Preparation(kind="type2", n=400, seed=1)
+    assert prep1.first_pressure == 0.01 and prep1.v0_over_vstar == 9.5 and law1.kappa == 1e5
+    assert not law2.cohesive and prep2.first_pressure == 1e-5
+
+
+def test_values_may_be_expressions_as_in_yade_batch(tmp_path):
+    p = write(tmp_path, "kind kappa\n'type1' 10**5\n")
+    ((law, prep),) = check_table(p)
+    assert law.kappa == 1e5 and prep.kind == "type1"
+
+
+@pytest.mark.parametrize(
+    "text,message",
+    [
+        ("kind kapa\n'type2' 1e5\n", r"study.table:2, column 'kapa': unknown parameter"),
+        ("kind e_n\n'type2' 1.5\n", r"study.table:2, column 'e_n': e_n must be in \(0, 1\]"),
+        ("kind n\n'type2' 400\n'type3' 400\n", r"study.table:3, column 'kind': kind must be one of"),
+        ("kind n\n'type2' 400 7\n", r"study.table:2: 3 values for 2 columns"),
+        ("kind cohesive\n'type1' False\n", r"study.table:2: inconsistent parameters: kind 'type1' needs cohesive = True"),
+        ("kind seed\n'type2' [1\n", r"column 'seed': cannot read value"),
+        ("# nothing\n", r"empty table"),
+    ],
+)
+def test_a_bad_row_is_refused_naming_line_and_column(tmp_path, text, message):
+    with pytest.raises(TableError, match=message):
+        check_table(write(tmp_path, text))
+
+
+def test_a_missing_table_is_a_clear_error(tmp_path):
+    with pytest.raises(TableError, match="no parameter table"):
+        check_table(tmp_path / "absent.table")

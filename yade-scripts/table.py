@@ -1,0 +1,84 @@
+"""Parameter tables for yade-batch, checked before anything runs (plain Python; no YADE).
+
+The format is yade-batch's (yade.utils.readParamsFromTable): '#' starts a comment,
+the first non-blank line names the columns, each further line is one run, values
+are Python expressions (strings quoted: 'type2').  A column 'description' names
+the run; columns starting with '!' are environment settings, not parameters.
+Every other column must be a parameter of ContactLaw or Preparation.
+"""
+from __future__ import annotations
+
+import ast
+import dataclasses
+import math
+import re
+from pathlib import Path
+
+from params import ContactLaw, ParameterError, Preparation, check_consistent
+
+PARAMETER_CLASSES = (ContactLaw, Preparation)
+KNOWN = {f.name: cls for cls in PARAMETER_CLASSES for f in dataclasses.fields(cls)}
+
+
+class TableError(ValueError):
+    """A table row that cannot run, with its line and column."""
+
+
+def _value(text: str):
+    try:
+        return ast.literal_eval(text)
+    except (ValueError, SyntaxError):
+        # yade-batch evaluates cells with math's names (e.g. 10**(1/8), pi)
+        return eval(text, {"__builtins__": {}}, dict(vars(math)))  # noqa: S307 - the user's own table
+
+
+def read_rows(path) -> list[tuple[int, dict]]:
+    """(line number, {column: text}) for each run of the table."""
+    path = Path(path)
+    if not path.is_file():
+        raise TableError(f"no parameter table {path}")
+    lines = [re.sub(r"\s*#.*", "", l).strip() for l in path.read_text().splitlines()]
+    numbered = [(k + 1, l) for k, l in enumerate(lines) if l]
+    if not numbered:
+        raise TableError(f"{path}: empty table")
+    (head_line, head), body = numbered[0], numbered[1:]
+    columns = head.split()
+    rows = []
+    for line, text in body:
+        cells = text.split()
+        if len(cells) != len(columns):
+            raise TableError(f"{path}:{line}: {len(cells)} values for {len(columns)} columns ({' '.join(columns)})")
+        rows.append((line, dict(zip(columns, cells))))
+    return rows
+
+
+def parse_row(cells: dict, where: str = "row") -> tuple[ContactLaw, Preparation]:
+    """The parameter objects of one row; TableError naming the column on any problem."""
+    values = {cls: {} for cls in PARAMETER_CLASSES}
+    for column, text in cells.items():
+        if column == "description" or column.startswith("!"):
+            continue
+        if column not in KNOWN:
+            raise TableError(f"{where}, column {column!r}: unknown parameter; known: {', '.join(sorted(KNOWN))}")
+        try:
+            values[KNOWN[column]][column] = _value(text)
+        except Exception as e:
+            raise TableError(f"{where}, column {column!r}: cannot read value {text!r} ({e})") from None
+    built = []
+    for cls in PARAMETER_CLASSES:
+        try:
+            built.append(cls(**values[cls]))
+        except ParameterError as e:
+            column = next((c for c in values[cls] if str(e).startswith(c + " ")), "?")
+            raise TableError(f"{where}, column {column!r}: {e}") from None
+    law, prep = built
+    try:
+        check_consistent(law, prep)
+    except ParameterError as e:
+        raise TableError(f"{where}: inconsistent parameters: {e}") from None
+    return law, prep
+
+
+def check_table(path) -> list[tuple[ContactLaw, Preparation]]:
+    """Every row of the table, or a TableError on the first bad one (before anything runs)."""
+    return [parse_row(cells, f"{path}:{line}") for line, cells in read_rows(path)]
