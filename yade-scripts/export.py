@@ -8,7 +8,7 @@ positive in compression:
   pos, vel        (N,2) disk centres (wrapped into the cell) and velocities
   radius, spin    (N,)  radii, angular velocities about z
   force, moment   (N,2), (N,) net force and moment of the last step
-  ids             (M,2) disk ids of each interaction (id1 < id2 as YADE stores them)
+  ids             (M,2) rows (in the per-disk arrays) of the two disks of each interaction, in YADE's order
   branch          (M,2) centre of id2's image minus centre of id1 (periodic shift included)
   normal          (M,2) unit normal from id1 to id2
   gap             (M,)  gap between perimeters (< 0: overlap)
@@ -19,6 +19,7 @@ positive in compression:
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 from yade import O
@@ -29,7 +30,7 @@ def _wrap(x, length):
 
 
 def collect(meta: dict | None = None) -> dict:
-    """The arrays of the current scene (disks with CohPowderMat only)."""
+    """The arrays of the current scene (every body is a disk in this study)."""
     h = np.array(O.cell.hSize)
     cell = np.array([h[0, 0], h[1, 1]])
     bodies = [b for b in O.bodies if b is not None]
@@ -53,7 +54,7 @@ def collect(meta: dict | None = None) -> dict:
         vel=np.array([[b.state.vel[0], b.state.vel[1]] for b in bodies]).reshape(-1, 2),
         radius=np.array([b.shape.radius for b in bodies]),
         spin=np.array([b.state.angVel[2] for b in bodies]),
-        force=np.array([[O.forces.f(b.id)[0], O.forces.f(b.id)[1]] for b in bodies]).reshape(-1, 2),
+        force=np.array([list(O.forces.f(b.id))[:2] for b in bodies]).reshape(-1, 2),
         moment=np.array([O.forces.t(b.id)[2] for b in bodies]),
         ids=np.array([[index[int(a)], index[int(b)]] for a, b in r[:, :2]], dtype=np.int64).reshape(-1, 2),
         branch=r[:, 2:4],
@@ -73,8 +74,6 @@ def collect(meta: dict | None = None) -> dict:
 
 def write(path, meta: dict | None = None) -> None:
     """Write the current scene's state file (compressed .npz), atomically."""
-    import os
-
     arrays = collect(meta)
     tmp = f"{path}.part.npz"
     np.savez_compressed(tmp, **arrays)

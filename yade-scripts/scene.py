@@ -24,7 +24,7 @@ from yade.wrapper import (
     NewtonIntegrator,
 )
 
-from params import DENSITY, ContactLaw
+from params import ContactLaw
 
 
 def material(law: ContactLaw) -> CohPowderMat:
@@ -61,10 +61,6 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
         *extra,
         NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton"),
     ]
-
-
-def disk_mass(radius: float) -> float:
-    return DENSITY * math.pi * radius**2
 
 
 #: out-of-plane cell length [a].  YADE's periodic collider and PeriTriaxController
