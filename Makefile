@@ -3,6 +3,10 @@
 #   make test        set-up (Debian packages, YADE + plugin build) and the test suite
 #   make yade        only the set-up; rebuilds what changed in custom-law-cpp/
 #   make which-yade  absolute path of the project's yade (the one with the plugin)
+#   make study TABLE=yade-scripts/tables/series-n1400.table
+#                    every row of a parameter table with yade-batch (one thread per job,
+#                    as many jobs as cores), into results/<table name>/<description>/;
+#                    the table is checked first, and rerunning resumes each row
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
 # the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
@@ -11,10 +15,13 @@ SHELL        := /bin/bash
 PYTHON       := /usr/bin/python3
 YADE_PREFIX  := $(CURDIR)/.yade/install
 YADE         := $(YADE_PREFIX)/bin/yade
+YADE_BATCH   := $(YADE_PREFIX)/bin/yade-batch
+TABLE        ?= yade-scripts/tables/series-n1400.table
+STUDY        := results/$(basename $(notdir $(TABLE)))
 STAMP        := .yade/deps.stamp
 PLUGIN_SRC   := $(wildcard custom-law-cpp/*.hpp custom-law-cpp/*.cpp) custom-law-cpp/build-yade.sh custom-law-cpp/fetch-yade-source.sh
 
-.PHONY: deps yade which-yade test clean-build
+.PHONY: deps yade which-yade test study clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -31,6 +38,11 @@ which-yade:
 
 test: $(YADE)
 	$(PYTHON) -m pytest -q tests
+
+study: $(YADE)
+	$(PYTHON) yade-scripts/table.py $(TABLE)
+	@mkdir -p $(STUDY)
+	$(YADE_BATCH) --job-threads=1 --log '$(STUDY)/@.log' $(TABLE) yade-scripts/run_sample.py
 
 clean-build:
 	rm -rf .yade

@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 
 FIELDS = ("cell", "out_of_plane", "pos", "vel", "radius", "spin", "force", "moment", "ids", "branch", "normal", "gap",
-          "fn_elastic", "fn_adhesive", "fn_viscous", "ft", "rolling_moment", "sliding", "rolling", "contact")
+          "fn_elastic", "fn_adhesive", "fn_viscous", "ft", "rolling_moment", "sliding", "rolling", "contact",
+          "ft_viscous", "rolling_viscous")
 
 
 @dataclass(frozen=True)
@@ -36,9 +37,14 @@ class State:
         """t = e_z x n."""
         return np.column_stack([-self.normal[:, 1], self.normal[:, 0]])
 
+    @property
+    def ft_total(self) -> np.ndarray:
+        """Tangential force T + T^v (the viscous part is 0 at rest and without the optional viscosity)."""
+        return self.ft + self.ft_viscous
+
     def pair_forces(self) -> np.ndarray:
-        """(M, 2) force on the second disk of each pair: N n + T t."""
-        return self.fn[:, None] * self.normal + self.ft[:, None] * self.tangent
+        """(M, 2) force on the second disk of each pair: N n + (T + T^v) t."""
+        return self.fn[:, None] * self.normal + self.ft_total[:, None] * self.tangent
 
     def net_forces(self) -> np.ndarray:
         """(N, 2) sum of the pair forces on each disk (Newton's third law for the first)."""

@@ -37,6 +37,8 @@ void CohPowderMat::postLoad(CohPowderMat&)
 	if (!(eN > 0 && eN <= 1)) refuse("eN must be in (0, 1] (got " + str(eN) + ")");
 	if (!(kr >= 0)) refuse("kr must be >= 0 (got " + str(kr) + ")");
 	if (!(muR >= 0)) refuse("muR must be >= 0 (got " + str(muR) + ")");
+	if (!(eT > 0 && eT <= 1)) refuse("eT must be in (0, 1] (got " + str(eT) + ")");
+	if (!(eR > 0 && eR <= 1)) refuse("eR must be in (0, 1] (got " + str(eR) + ")");
 	if (!(density > 0)) refuse("density must be > 0 (got " + str(density) + ")");
 }
 
@@ -63,7 +65,14 @@ void Ip2_CohPowderMat_CohPowderMat_CohPowderPhys::go(const shared_ptr<Material>&
 	const Real mass2       = Body::byId(I->getId2(), scene)->state->mass;
 	const Real reducedMass = mass1 * mass2 / (mass1 + mass2);
 	phys->cn               = cohpowder::dampingCoefficient(mean(a.eN, b.eN), reducedMass, phys->kn);
-	I->phys                = phys;
+	const Real eT          = mean(a.eT, b.eT), eR = mean(a.eR, b.eR);
+	phys->ct               = eT < 1 ? cohpowder::dampingCoefficient(eT, reducedMass / 3, phys->ks) : 0;
+	if (eR < 1 && phys->kr > 0) {
+		const Real inertia1 = Body::byId(I->getId1(), scene)->state->inertia[2];
+		const Real inertia2 = Body::byId(I->getId2(), scene)->state->inertia[2];
+		phys->cr            = cohpowder::dampingCoefficient(eR, inertia1 * inertia2 / (inertia1 + inertia2), phys->kr);
+	}
+	I->phys = phys;
 }
 
 // ---------------------------------------------------------------- Law2
@@ -93,9 +102,14 @@ bool Law2_ScGeom_CohPowderPhys_Planar::go(shared_ptr<IGeom>& ig, shared_ptr<IPhy
 	const cohpowder::NormalForce fN = cohpowder::normalForce(h, hDot, phys.kn, phys.f0, phys.d0, phys.cn);
 
 	cohpowder::SpringSlider tang, roll;
+	Real                    ftViscous = 0, rollingViscous = 0;
 	if (contact) {
-		tang = cohpowder::tangentialForce(phys.ft, phys.ks, geom.shearIncrement().dot(t), phys.tangensOfFrictionAngle, fN.elastic);
-		if (phys.kr > 0) roll = cohpowder::rollingMoment(phys.rollingMoment, phys.kr, (s2.angVel[2] - s1.angVel[2]) * scene->dt, phys.muR, fN.elastic);
+		const Real dut    = geom.shearIncrement().dot(t);
+		const Real dtheta = (s2.angVel[2] - s1.angVel[2]) * scene->dt;
+		tang              = cohpowder::tangentialForce(phys.ft, phys.ks, dut, phys.tangensOfFrictionAngle, fN.elastic);
+		if (phys.kr > 0) roll = cohpowder::rollingMoment(phys.rollingMoment, phys.kr, dtheta, phys.muR, fN.elastic);
+		ftViscous      = -phys.ct * dut / scene->dt;
+		rollingViscous = -phys.cr * dtheta / scene->dt;
 	}
 
 	phys.gap           = h;
@@ -108,15 +122,18 @@ bool Law2_ScGeom_CohPowderPhys_Planar::go(shared_ptr<IGeom>& ig, shared_ptr<IPhy
 	phys.isSliding     = tang.yielded;
 	phys.rollingMoment = roll.value;
 	phys.isRolling     = roll.yielded;
+	phys.ftViscous     = ftViscous;
+	phys.rollingViscous = rollingViscous;
+	const Real tTotal  = phys.ft + ftViscous, gTotal = phys.rollingMoment + rollingViscous;
 	phys.normalForce   = phys.fn * n;
-	phys.shearForce    = phys.ft * t;
+	phys.shearForce    = tTotal * t;
 
 	const Vector3r force = phys.normalForce + phys.shearForce; // on body 2
 	const Real     arm1 = geom.radius1 + h / 2, arm2 = geom.radius2 + h / 2;
 	scene->forces.addForce(id1, -force);
 	scene->forces.addForce(id2, force);
-	scene->forces.addTorque(id1, Vector3r(0, 0, -arm1 * phys.ft - phys.rollingMoment));
-	scene->forces.addTorque(id2, Vector3r(0, 0, -arm2 * phys.ft + phys.rollingMoment));
+	scene->forces.addTorque(id1, Vector3r(0, 0, -arm1 * tTotal - gTotal));
+	scene->forces.addTorque(id2, Vector3r(0, 0, -arm2 * tTotal + gTotal));
 	return true;
 }
 

@@ -43,6 +43,11 @@ public:
 		((Real,eN,0.015,Attr::triggerPostLoad,"Normal restitution coefficient :math:`e_N` [-] of a binary collision without adhesion, in (0, 1]; 1 means no viscous damping."))
 		((Real,kr,10.,Attr::triggerPostLoad,"Rolling stiffness :math:`K_R` [F L / rad]; used only when :yref:`muR<CohPowderMat.muR>` > 0."))
 		((Real,muR,0.,Attr::triggerPostLoad,"Rolling friction length :math:`\\mu_R` [L]: :math:`|\\Gamma_R| \\le \\mu_R F_N^e`. 0 switches rolling resistance off (no rolling spring is computed)."))
+		((Real,eT,1.,Attr::triggerPostLoad,"Restitution :math:`e_T` [-] of the tangential contact oscillator, in (0, 1]: a tangential viscosity "
+			":math:`-c_T\\,\\dot u_t` NOT in the paper's law (1, the default, = none). It vanishes at rest, so equilibrium states obey the paper's static law; "
+			"the compression program uses it to damp the tangential vibrations that the normal viscosity alone leaves undamped."))
+		((Real,eR,1.,Attr::triggerPostLoad,"Restitution :math:`e_R` [-] of the rolling contact oscillator, in (0, 1]: a rolling viscosity "
+			":math:`-c_R(\\omega_2-\\omega_1)` NOT in the paper's law (1, the default, = none); used only with rolling resistance, for the same reason as :yref:`eT<CohPowderMat.eT>`."))
 		,
 		density = 4 / Mathr::PI;
 		createIndex();
@@ -66,6 +71,8 @@ public:
 		((Real,f0,0.,,"Adhesion :math:`F_0` [F]."))
 		((Real,d0,0.,,"Adhesion range :math:`D_0` [L]."))
 		((Real,cn,0.,,"Normal viscous coefficient :math:`c_N` [F T/L], from :math:`e_N` and the pair's reduced mass (see ``CohPowderLaw.dampingCoefficient``)."))
+		((Real,ct,0.,,"Tangential viscous coefficient :math:`c_T` [F T/L], from :math:`e_T`, :math:`K_T` and the tangential mass :math:`m_{red}/3` of two disks; 0 = none (the paper's law)."))
+		((Real,cr,0.,,"Rolling viscous coefficient :math:`c_R` [F L T], from :math:`e_R`, :math:`K_R` and the reduced inertia :math:`I_1 I_2/(I_1+I_2)`; 0 = none (the paper's law)."))
 		((Real,kr,0.,,"Rolling stiffness :math:`K_R` [F L/rad]; 0 when rolling resistance is off."))
 		((Real,muR,0.,,"Rolling friction length :math:`\\mu_R` [L]; 0 when rolling resistance is off."))
 		((Real,gap,0.,Attr::readonly,"Gap :math:`h` [L] between the disk perimeters; negative when they overlap."))
@@ -73,7 +80,9 @@ public:
 		((Real,fnAdhesive,0.,Attr::readonly,"Adhesive normal force :math:`F_N^a` [F], in [-F0, 0]."))
 		((Real,fnViscous,0.,Attr::readonly,"Viscous normal force :math:`-c_N\\,dh/dt` [F], only while h < 0."))
 		((Real,fn,0.,Attr::readonly,"Total normal force :math:`N = F_N^e + F_N^a + F_N^v` [F], positive in compression."))
-		((Real,ft,0.,Attr::readonly,"Tangential force :math:`T` [F] on body 2 along t = e_z x n."))
+		((Real,ft,0.,Attr::readonly,"Tangential force :math:`T` [F] on body 2 along t = e_z x n (the spring-slider part; the viscous part is ftViscous)."))
+		((Real,ftViscous,0.,Attr::readonly,"Tangential viscous force :math:`-c_T\\,\\dot u_t` [F] on body 2 along t; 0 when ct = 0."))
+		((Real,rollingViscous,0.,Attr::readonly,"Rolling viscous moment :math:`-c_R(\\omega_2-\\omega_1)` [F L] on body 2 about z; 0 when cr = 0."))
 		((Real,rollingMoment,0.,Attr::readonly,"Rolling moment :math:`\\Gamma_R` [F L] on body 2 about z (the opposite on body 1)."))
 		((bool,isContact,false,Attr::readonly,"The disks overlap (h < 0); otherwise a distant attraction (0 <= h < D0)."))
 		((Real,gapRate,0.,Attr::readonly,"Relative normal velocity :math:`\\dot h` at the last half step [L/T] (kept to extrapolate the gap rate to the time of the forces, see ``CohPowderLaw.gapRateAtStep``)."))
@@ -97,7 +106,10 @@ public:
 		"(the material's own value when both are the same). The viscous coefficient is "
 		":math:`c_N = 2\\zeta\\sqrt{m_{red} K_N}`, :math:`\\zeta = -\\ln e_N/\\sqrt{\\pi^2+\\ln^2 e_N}`, with the reduced mass "
 		":math:`m_{red} = m_1 m_2/(m_1+m_2)` of the two bodies, so that a binary collision without adhesion restitutes exactly :math:`e_N`. "
-		"With :math:`\\mu_R = 0` the rolling constants are 0 and no rolling spring is computed."
+		"With :math:`\\mu_R = 0` the rolling constants are 0 and no rolling spring is computed. "
+		"The optional tangential and rolling viscosities (not in the paper, off by default) use the same rule on their own oscillators: "
+		":math:`c_T = 2\\zeta(e_T)\\sqrt{K_T m_{red}/3}` (a sliding contact between two disks moves the mass :math:`m_{red}/3`, "
+		"since :math:`1/m + r^2/I = 3/m`), :math:`c_R = 2\\zeta(e_R)\\sqrt{K_R I_{red}}`."
 	);
 	// clang-format on
 };
@@ -121,7 +133,10 @@ public:
 		"the contact as it rotates; Coulomb bound :math:`|T| \\le \\mu F_N^e` on the ELASTIC part only, so a contact at zero total normal "
 		"force holds up to :math:`\\mu F_0`; T = 0 when h >= 0;\n"
 		"* rolling (Tordesillas & Stuart), only if :math:`\\mu_R > 0`: :math:`\\Gamma_R \\leftarrow \\Gamma_R - K_R(\\omega_2-\\omega_1)\\Delta t`, "
-		":math:`|\\Gamma_R| \\le \\mu_R F_N^e`; a pure moment (+ on disk 2, - on disk 1); 0 when h >= 0.\n\n"
+		":math:`|\\Gamma_R| \\le \\mu_R F_N^e`; a pure moment (+ on disk 2, - on disk 1); 0 when h >= 0;\n"
+		"* optional viscosities, not in the paper (off unless :yref:`CohPowderMat.eT` or :yref:`CohPowderMat.eR` < 1), while h < 0: "
+		":math:`T^v = -c_T\\,\\Delta u_t/\\Delta t` and :math:`\\Gamma_R^v = -c_R(\\omega_2-\\omega_1)`, added to T and "
+		":math:`\\Gamma_R` outside the Coulomb and rolling bounds (which apply to the spring parts), zero at rest.\n\n"
 		"Disk 2 receives :math:`N\\,n + T\\,t` and the torque :math:`-(r_2 + h/2)\\,T + \\Gamma_R`, disk 1 the opposite force and "
 		":math:`-(r_1 + h/2)\\,T - \\Gamma_R` (branch vectors to the middle of the overlap). An interaction is erased once h >= D0 "
 		"(h >= 0 without adhesion). The plane is checked by :yref:`CohPowderGuard`, "

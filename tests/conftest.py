@@ -17,6 +17,10 @@ if not _py:
     raise RuntimeError(f"no YADE build under {PREFIX}: run `make yade` first")
 sys.path[:0] = [str(_py[0]), str(ROOT / "yade-scripts"), str(ROOT / "tests")]
 
+# one OpenMP thread, as `yade -j1` (the study's default): deterministic, and two threads
+# are slower at these sizes (they spin while another process holds the second core)
+os.environ["OMP_NUM_THREADS"] = "1"
+
 import yade  # noqa: E402  (the import starts YADE's Omega)
 from yade import O  # noqa: E402
 

@@ -18,7 +18,7 @@ description kind      n    seed mur_over_a cohesive
 t2RR        'type2'   400  1    0.005      True     # type 2 with RR
 free        'cohesionless' 400 2 0        False
 """)
-    (law1, prep1), (law2, prep2) = check_table(p)
+    (law1, prep1, _, _), (law2, prep2, _, _) = check_table(p)
     assert law1 == ContactLaw(mur_over_a=0.005) and prep1 == Preparation(kind="type2", n=400, seed=1)
     assert prep1.first_pressure == 0.01 and prep1.v0_over_vstar == 9.5 and law1.kappa == 1e5
     assert not law2.cohesive and prep2.first_pressure == 1e-5
@@ -26,7 +26,7 @@ free        'cohesionless' 400 2 0        False
 
 def test_values_may_be_expressions_as_in_yade_batch(tmp_path):
     p = write(tmp_path, "kind kappa\n'type1' 10**5\n")
-    ((law, prep),) = check_table(p)
+    ((law, prep, _, _),) = check_table(p)
     assert law.kappa == 1e5 and prep.kind == "type1"
 
 

@@ -13,6 +13,7 @@ positive in compression:
   normal          (M,2) unit normal from id1 to id2
   gap             (M,)  gap between perimeters (< 0: overlap)
   fn_elastic, fn_adhesive, fn_viscous, ft, rolling_moment  (M,)
+  ft_viscous, rolling_viscous  (M,)  the optional tangential and rolling viscosities (0 at rest)
   sliding, rolling, contact  (M,) bool; contact False means a distant attraction
   meta            ()    JSON text: parameters and provenance given by the caller
 """
@@ -45,8 +46,8 @@ def collect(meta: dict | None = None) -> dict:
         x2 = np.array(O.bodies[i.id2].state.pos) + h @ np.array(i.cellDist)
         n = i.geom.normal
         rows.append((i.id1, i.id2, *(x2 - x1)[:2], n[0], n[1], p.gap, p.fnElastic, p.fnAdhesive, p.fnViscous, p.ft, p.rollingMoment,
-                     p.isSliding, p.isRolling, p.isContact))
-    r = np.array(rows, dtype=float).reshape(-1, 15)
+                     p.isSliding, p.isRolling, p.isContact, p.ftViscous, p.rollingViscous))
+    r = np.array(rows, dtype=float).reshape(-1, 17)
     return dict(
         cell=cell,
         out_of_plane=np.array(h[2, 2]),
@@ -68,6 +69,8 @@ def collect(meta: dict | None = None) -> dict:
         sliding=r[:, 12].astype(bool),
         rolling=r[:, 13].astype(bool),
         contact=r[:, 14].astype(bool),
+        ft_viscous=r[:, 15],
+        rolling_viscous=r[:, 16],
         meta=np.array(json.dumps(meta or {}, sort_keys=True)),
     )
 

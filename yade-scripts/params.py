@@ -169,8 +169,131 @@ class Preparation:
         _check(self.first_pressure > 0, f"first_pressure must be > 0, got {self.first_pressure}")
 
 
-def check_consistent(law: ContactLaw, prep: Preparation) -> None:
+PROGRAMS = ("preparation", "consolidation", "moist_tamping", "reload")
+
+#: the paper's pressure step factor on loading (section II D 2)
+P_FACTOR = 10 ** (1 / 8)
+
+
+@dataclass(frozen=True)
+class Loading:
+    """The compression program after the preparation (section II D 2) and its numerics.
+
+    program         preparation: only the initial equilibrated sample;
+                    consolidation: pressure x p_factor per step from the first
+                      pressure up to p_max, then the same steps down;
+                    moist_tamping: up to p_max, then F0 set to zero, re-equilibrated,
+                      and unloaded by the same steps to P / K_N = tamped_pressure
+                      (section III E);
+                    reload: up to p_max, with, from each pressure in unload_from,
+                      a branch down to the first pressure; the last branch is
+                      reloaded up to p_max (Fig. 13).
+    p_max           highest pressure, same unit as Preparation.first_pressure; None:
+                    the paper's 13.33 (P*) or 1.334e-3 (P / K_N, cohesionless).
+    p_factor        pressure ratio of two successive steps (10^(1/8)).
+    unload_from     reload only: pressures (on the loading ladder) where branches start.
+    tamped_pressure moist_tamping only: the final P / K_N of the unloading.
+    i_a             inertia parameter I_a = eps_dot_max T0 (Eqs. 4-5), with a P in
+                    place of F0 without adhesion (section II D 2).
+    dt_safety       safety factor c of the time step dt = c sqrt(m_min / K_max).
+    cell_response   cell inertia: a stress imbalance equal to the imposed pressure
+                    (at least F1 / (100 a)) accelerates the cell strain rate to its
+                    limit in cell_response inertial times (T0, or sqrt(a m / (a P))
+                    without adhesion).
+    cell_damping    PeriTriaxController.growDamping of the cell's equation of motion
+                    (the grains themselves are not damped).
+    e_t, e_r        restitutions of a tangential and a rolling contact viscosity used
+                    under pressure control (CohPowderMat.eT, eR), NOT in the paper's
+                    law: 1 = none.  With the normal viscosity alone the vibrations
+                    of loose networks that do not change any gap (tangential, and
+                    rolling with RR) are not damped, and equilibrium is not reached
+                    (forces stay 100 times the tolerance after 150 T0 at N = 200).
+                    Both vanish at rest: equilibrium states obey the paper's static law.
+                    Free aggregation (type 2) runs without them.
+    tol_force, tol_moment, tol_stress, tol_kinetic
+                    equilibrium tolerances of section II D 1, in units of F1,
+                    F1 a, F1 / a, F1 a.
+    check_interval  time between two equilibrium checks, in inertial times.
+    max_stage_time  a stage that is not equilibrated after this many inertial
+                    times stops the run (its last state is kept).
+    aggregation_time type 2: longest free aggregation, in T0.
+    p0_time         type 2: longest equilibration at P = 0, in T0.  The loose gel left
+                    by aggregation is barely rigid: under pressure control at P = 0
+                    it creeps (N = 200 with RR: Phi from 0.373 to 0.344 in 800 T0,
+                    residuals within a few tolerances all along).  The paper sets
+                    this intermediate state aside (section II C); the stage ends
+                    equilibrated or at this budget, and its summary row says which.
+    """
+
+    program: str = "consolidation"
+    p_max: float | None = None
+    p_factor: float = P_FACTOR
+    unload_from: tuple = ()
+    tamped_pressure: float = 1e-5
+    i_a: float = 0.05
+    dt_safety: float = DT_SAFETY
+    cell_response: float = 1.0
+    cell_damping: float = 0.25
+    e_t: float = 0.1
+    e_r: float = 0.1
+    tol_force: float = 1e-5
+    tol_moment: float = 1e-5
+    tol_stress: float = 1e-5
+    tol_kinetic: float = 5e-8
+    check_interval: float = 0.25
+    max_stage_time: float = 5000.0
+    aggregation_time: float = 5000.0
+    p0_time: float = 100.0
+
+    def __post_init__(self) -> None:
+        _check(self.program in PROGRAMS, f"program must be one of {', '.join(PROGRAMS)}, got {self.program!r}")
+        _check(self.p_max is None or self.p_max > 0, f"p_max must be > 0, got {self.p_max}")
+        _check(self.p_factor > 1, f"p_factor must be > 1, got {self.p_factor}")
+        _check(isinstance(self.unload_from, (tuple, list)) and all(p > 0 for p in self.unload_from),
+               f"unload_from must be a tuple of pressures > 0, got {self.unload_from!r}")
+        object.__setattr__(self, "unload_from", tuple(self.unload_from))
+        _check(self.tamped_pressure > 0, f"tamped_pressure must be > 0, got {self.tamped_pressure}")
+        _check(0 < self.i_a <= 1, f"i_a must be in (0, 1], got {self.i_a}")
+        _check(0 < self.dt_safety <= 0.3, f"dt_safety must be in (0, 0.3] (the guard's limit), got {self.dt_safety}")
+        _check(self.cell_response > 0, f"cell_response must be > 0, got {self.cell_response}")
+        _check(0 <= self.cell_damping < 1, f"cell_damping must be in [0, 1), got {self.cell_damping}")
+        _check(0 < self.e_t <= 1, f"e_t must be in (0, 1], got {self.e_t}")
+        _check(0 < self.e_r <= 1, f"e_r must be in (0, 1], got {self.e_r}")
+        for name in ("tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time"):
+            _check(getattr(self, name) > 0, f"{name} must be > 0, got {getattr(self, name)}")
+
+    def highest_pressure(self, prep: Preparation) -> float:
+        if self.p_max is not None:
+            return self.p_max
+        return 1.334e-3 if prep.kind == "cohesionless" else 13.33
+
+
+def pressure_ladder(first: float, last: float, factor: float = P_FACTOR) -> list[float]:
+    """first, first f, first f^2, ... up to last (included when within 0.1% of a rung).
+
+    The paper's rungs: 0.01 10^(k/8) up to 13.33 (k = 25), 1e-5 10^(k/8) up to 1.334e-3.
+    """
+    _check(0 < first <= last, f"need 0 < first <= last pressure, got {first}, {last}")
+    rungs = []
+    k = 0
+    while first * factor**k <= last * 1.001:
+        rungs.append(first * factor**k)
+        k += 1
+    return rungs
+
+
+def check_consistent(law: ContactLaw, prep: Preparation, loading: Loading | None = None) -> None:
     """Pairs of parameters that contradict each other."""
+    if loading is not None:
+        p_max = loading.highest_pressure(prep)
+        _check(p_max >= prep.first_pressure, f"p_max ({p_max}) is below first_pressure ({prep.first_pressure})")
+        _check(loading.program != "moist_tamping" or law.cohesive, "program 'moist_tamping' needs a cohesive material")
+        _check(loading.program == "reload" or not loading.unload_from, "unload_from is only used by program 'reload'")
+        ladder = pressure_ladder(prep.first_pressure, p_max, loading.p_factor)
+        for p in loading.unload_from:
+            _check(any(abs(p / q - 1) < 1e-3 for q in ladder),
+                   f"unload_from pressure {p} is not on the loading ladder ({', '.join(f'{q:.4g}' for q in ladder)})")
+        _check(loading.program != "reload" or loading.unload_from, "program 'reload' needs unload_from")
     if prep.kind == "cohesionless":
         _check(not law.cohesive, "kind 'cohesionless' needs cohesive = False")
     else:

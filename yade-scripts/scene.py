@@ -55,7 +55,7 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
     ig2 = Ig2_Sphere_Sphere_ScGeom(interactionDetectionFactor=f) if law.cohesive else Ig2_Sphere_Sphere_ScGeom()
     return [
         ForceResetter(),
-        InsertionSortCollider([bo1]),
+        InsertionSortCollider([bo1], verletDist=VERLET_DISTANCE),
         InteractionLoop([ig2], [Ip2_CohPowderMat_CohPowderMat_CohPowderPhys()], [Law2_ScGeom_CohPowderPhys_Planar()]),
         CohPowderGuard(label="guard", checkPeriod=check_period, maxKineticEnergy=max_kinetic_energy),
         *extra,
@@ -63,10 +63,16 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
     ]
 
 
+#: the collider's Verlet distance [a] (YADE's default, half the smallest radius of the
+#: study, but fixed so that a disk of diameter a always spans 1.25 a with it)
+VERLET_DISTANCE = 0.125
+
 #: out-of-plane cell length [a].  YADE's periodic collider and PeriTriaxController
-#: refuse a cell shorter than 2.1 times the largest body span in any direction,
-#: z included (a sphere of diameter a spans a); it only enters stress conversions.
-OUT_OF_PLANE = 2.5
+#: refuse a cell shorter than 2.1 times the largest bounding-box span in any
+#: direction, z included: a disk of diameter a with the collider's default Verlet
+#: distance (half the smallest radius on each side) spans 1.25 a, so 2.1 x 1.25 =
+#: 2.625 a at least.  Lz only enters the stress conversions.
+OUT_OF_PLANE = 3.0
 
 
 def periodic_cell(l1: float, l2: float) -> None:

@@ -4,7 +4,7 @@ The format is yade-batch's (yade.utils.readParamsFromTable): '#' starts a commen
 the first non-blank line names the columns, each further line is one run, values
 are Python expressions (strings quoted: 'type2').  A column 'description' names
 the run; columns starting with '!' are environment settings, not parameters.
-Every other column must be a parameter of ContactLaw or Preparation.
+Every other column must be a parameter of ContactLaw, Preparation or Loading.
 """
 from __future__ import annotations
 
@@ -14,14 +14,23 @@ import math
 import re
 from pathlib import Path
 
-from params import ContactLaw, ParameterError, Preparation, check_consistent
+from typing import NamedTuple
 
-PARAMETER_CLASSES = (ContactLaw, Preparation)
+from params import ContactLaw, Loading, ParameterError, Preparation, check_consistent
+
+PARAMETER_CLASSES = (ContactLaw, Preparation, Loading)
 KNOWN = {f.name: cls for cls in PARAMETER_CLASSES for f in dataclasses.fields(cls)}
 
 
 class TableError(ValueError):
     """A table row that cannot run, with its line and column."""
+
+
+class Row(NamedTuple):
+    law: ContactLaw
+    prep: Preparation
+    loading: Loading
+    description: str
 
 
 def _value(text: str):
@@ -52,7 +61,7 @@ def read_rows(path) -> list[tuple[int, dict]]:
     return rows
 
 
-def parse_row(cells: dict, where: str = "row") -> tuple[ContactLaw, Preparation]:
+def parse_row(cells: dict, where: str = "row") -> Row:
     """The parameter objects of one row; TableError naming the column on any problem."""
     values = {cls: {} for cls in PARAMETER_CLASSES}
     for column, text in cells.items():
@@ -71,14 +80,47 @@ def parse_row(cells: dict, where: str = "row") -> tuple[ContactLaw, Preparation]
         except ParameterError as e:
             column = next((c for c in values[cls] if str(e).startswith(c + " ")), "?")
             raise TableError(f"{where}, column {column!r}: {e}") from None
-    law, prep = built
+    law, prep, loading = built
     try:
-        check_consistent(law, prep)
+        check_consistent(law, prep, loading)
     except ParameterError as e:
         raise TableError(f"{where}: inconsistent parameters: {e}") from None
-    return law, prep
+    description = cells.get("description") or default_description(cells)
+    if not re.fullmatch(r"[A-Za-z0-9_.+=-]+", description):
+        raise TableError(f"{where}, column 'description': {description!r} is not a usable directory name")
+    return Row(law, prep, loading, description)
 
 
-def check_table(path) -> list[tuple[ContactLaw, Preparation]]:
+def default_description(cells: dict) -> str:
+    """The run's name when the table has no description column: its assignments, file-name safe."""
+    text = "_".join(f"{c}={t}" for c, t in cells.items() if not c.startswith("!"))
+    return re.sub(r"[^A-Za-z0-9_.+=-]", "", text) or "default"
+
+
+def row_at(path, line: int) -> Row:
+    """The run on line `line` of the table (yade-batch's YADE_BATCH=table:line)."""
+    for number, cells in read_rows(path):
+        if number == line:
+            return parse_row(cells, f"{path}:{line}")
+    raise TableError(f"{path}:{line}: no run on this line")
+
+
+def check_table(path) -> list[Row]:
     """Every row of the table, or a TableError on the first bad one (before anything runs)."""
-    return [parse_row(cells, f"{path}:{line}") for line, cells in read_rows(path)]
+    rows = [parse_row(cells, f"{path}:{line}") for line, cells in read_rows(path)]
+    seen = {}
+    for (line, _), row in zip(read_rows(path), rows):
+        if row.description in seen:
+            raise TableError(f"{path}:{line}: description {row.description!r} already used on line {seen[row.description]}")
+        seen[row.description] = line
+    return rows
+
+
+if __name__ == "__main__":
+    import sys
+
+    try:
+        for p in sys.argv[1:]:
+            print(f"{p}: {len(check_table(p))} runs, all valid")
+    except TableError as e:
+        sys.exit(f"error: {e}")

@@ -1,0 +1,113 @@
+"""Studies as stage lists: deterministic, resumable after a kill, refused on bad input before running."""
+import os
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+from yade import O
+
+from conftest import ROOT, YADE_EXECUTABLE
+from params import ContactLaw, Loading, Preparation
+from study import Study, StudyError
+from table import Row
+
+SCRIPT = ROOT / "yade-scripts" / "run_sample.py"
+
+#: a tiny type 1 study: 40 disks, three pressures (0.01, 0.0133, 0.0178) and back
+TABLE = """description kind n seed mur_over_a program p_max
+tiny 'type1' 40 3 0.005 'consolidation' 0.018
+"""
+
+
+def tiny_row():
+    return Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3), Loading(p_max=0.018), "tiny")
+
+
+def arrays(folder, stage):
+    with np.load(folder / "states" / f"{stage}.npz") as z:
+        return {k: z[k] for k in z.files if k != "meta"}
+
+
+def assert_same_states(a, b, stages):
+    for s in stages:
+        x, y = arrays(a, s), arrays(b, s)
+        assert x.keys() == y.keys()
+        for k in x:
+            assert np.array_equal(x[k], y[k]), f"{s}: {k} differs"
+
+
+def run_script(table, out, timeout=600):
+    return subprocess.run([str(YADE_EXECUTABLE), "-n", "-j1", "-x", str(SCRIPT), str(table), "2", "--out", str(out)],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The tiny study run once, uninterrupted, in this process."""
+    out = tmp_path_factory.mktemp("reference")
+    study = Study(tiny_row(), out, log=lambda *a: None)
+    study.run()
+    O.reset()
+    return out, [s.name for s in study.stages]
+
+
+def test_every_stage_is_saved_equilibrated_with_its_residuals(reference):
+    import csv
+    out, names = reference
+    rows = list(csv.DictReader(open(out / "summary.csv")))
+    assert [r["stage"] for r in rows] == names == ["00-load-p0.01", "01-load-p0.01334", "02-load-p0.01778", "03-unload-p0.01334", "04-unload-p0.01"]
+    for r in rows:
+        assert r["equilibrated"] == "True"
+        f1 = float(r["f1"])
+        assert float(r["res_force"]) < 1e-5 * f1 and float(r["res_moment"]) < 1e-5 * f1
+        assert float(r["res_stress"]) < 1e-5 * f1 and float(r["res_kinetic"]) < 5e-8 * f1
+        assert abs(float(r["p_star"]) - float(r["stage"].split("-p")[1])) < 1e-3 * float(r["p_star"])
+        assert (out / "checkpoints" / f"{r['stage']}.yade.gz").is_file()
+    phi = [float(r["phi"]) for r in rows]
+    assert phi[2] >= phi[0] and phi[4] >= phi[0]  # denser under load; unloading does not undo it
+
+
+def test_the_same_seed_gives_identical_state_files(reference, tmp_path):
+    out, names = reference
+    Study(tiny_row(), tmp_path, log=lambda *a: None).run()
+    assert_same_states(out, tmp_path, names)
+
+
+def test_a_killed_study_resumes_to_the_same_states(reference, tmp_path):
+    """Killed in the middle of a stage, rerun with the same command: bitwise the same states on one thread."""
+    out, names = reference
+    table = tmp_path / "tiny.table"
+    table.write_text(TABLE)
+    run = tmp_path / "run"
+    proc = subprocess.Popen([str(YADE_EXECUTABLE), "-n", "-j1", "-x", str(SCRIPT), str(table), "2", "--out", str(run)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    summary = run / "summary.csv"
+    deadline = time.time() + 300
+    while time.time() < deadline and not (summary.is_file() and len(summary.read_text().splitlines()) >= 3):
+        time.sleep(0.05)  # two stages done: the third is under way
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done = len(summary.read_text().splitlines()) - 1
+    assert 2 <= done < len(names), "the kill should land before the end of the study"
+    second = run_script(table, run)
+    assert second.returncode == 0, second.stderr[-2000:]
+    assert "all 5 stages done" in second.stdout
+    assert_same_states(out, run, names)
+
+
+def test_a_folder_with_other_parameters_is_refused(reference):
+    out, _ = reference
+    other = Row(ContactLaw(), Preparation(kind="type1", n=40, seed=4), Loading(p_max=0.018), "tiny")
+    with pytest.raises(StudyError, match="other parameters"):
+        Study(other, out).run()
+
+
+def test_a_bad_row_is_refused_before_anything_runs(tmp_path):
+    table = tmp_path / "bad.table"
+    table.write_text("description kind n mur_over_a\nok 'type1' 40 0.005\nbad 'type1' 40 -0.1\n")
+    result = run_script(table, tmp_path / "out", timeout=60)
+    assert result.returncode != 0
+    assert "bad.table:3, column 'mur_over_a': mur_over_a must be in [0, 1]" in result.stderr + result.stdout
+    assert not (tmp_path / "out").exists()  # the good row did not start either

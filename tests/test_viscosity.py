@@ -1,0 +1,82 @@
+"""The optional tangential and rolling contact viscosities (not in the paper; used to reach equilibrium)."""
+import math
+
+import pytest
+from yade import O, Vector3
+from yade.wrapper import CohPowderLaw
+
+import compression
+import scene
+import twodisks as td
+from params import ContactLaw
+
+
+def bonded_pair(law, e_t=1.0, e_r=1.0):
+    """Two equal disks (r = 0.5) bonded at the equilibrium overlap, free (no cell control)."""
+    scene.periodic_cell(8.0, 8.0)
+    mat = scene.material(law)
+    mat.eT, mat.eR = e_t, e_r
+    scene.add_disk(3.0, 4.0, 0.5, mat)
+    scene.add_disk(4.0 - 1.0 / law.kappa, 4.0, 0.5, mat)
+    O.engines = scene.engines(law, 0.5)
+    O.dt = law.time_step(0.02, 0.5)
+    td.steps(1)
+    return O.interactions[0, 1].phys
+
+
+def relative_tangential_velocity():
+    """du_t/dt at the contact point: v2 - v1 along t = e_z x n (n = x), minus the rotations' part."""
+    s1, s2 = O.bodies[0].state, O.bodies[1].state
+    return (s2.vel[1] - s1.vel[1]) - (0.5 * s1.angVel[2] + 0.5 * s2.angVel[2])
+
+
+@pytest.mark.parametrize("e_t", [0.1, 0.5])
+def test_a_tangential_oscillation_decays_by_e_t_every_half_period(e_t):
+    """u_t of two disks is a 1D oscillator of mass m_red/3 (1/m + r^2/I = 3/m): successive extrema of du_t/dt scale by e_T."""
+    phys = bonded_pair(ContactLaw(mu=100.0), e_t=e_t)  # no sliding
+    O.bodies[1].state.vel = Vector3(0, 1e-4, 0)
+    extrema, prev, rising = [], relative_tangential_velocity(), None
+    for _ in range(20000):
+        td.steps(1)
+        u = relative_tangential_velocity()
+        if rising is not None and (u > prev) != rising:
+            extrema.append(prev)
+        rising, prev = u > prev, u
+        if len(extrema) == 3:
+            break
+    ratios = [abs(b / a) for a, b in zip(extrema, extrema[1:])]
+    # 0.097 for e_T = 0.1: the viscous force uses the half-step velocity (no extrapolation, unlike the normal one)
+    assert ratios == pytest.approx([e_t, e_t], rel=0.05)
+    m_red = O.bodies[0].state.mass / 2
+    assert phys.ct == pytest.approx(CohPowderLaw.dampingCoefficient(e_t, m_red / 3, phys.ks))
+
+
+def test_without_the_option_the_law_is_the_papers():
+    phys = bonded_pair(ContactLaw(mur_over_a=0.005))
+    assert phys.ct == 0 and phys.cr == 0
+    O.bodies[1].state.vel = Vector3(0, 1e-4, 0)
+    td.steps(500)
+    assert phys.ftViscous == 0 and phys.rollingViscous == 0
+
+
+def test_a_rolling_oscillation_is_damped_only_with_e_r():
+    for e_r, damped in [(1.0, False), (0.1, True)]:
+        O.reset()
+        phys = bonded_pair(ContactLaw(mu=100.0, mur_over_a=0.005), e_r=e_r)
+        O.bodies[0].state.angVel = Vector3(0, 0, -1e-3)  # pure rolling: no tangential slip at the contact
+        O.bodies[1].state.angVel = Vector3(0, 0, 1e-3)
+        td.steps(1)
+        e0 = td.kinetic_energy()
+        td.steps(20000)
+        energy = td.kinetic_energy() + 0.5 * phys.rollingMoment**2 / phys.kr + 0.5 * phys.ft**2 / phys.ks
+        assert (energy < 0.01 * e0) == damped
+
+
+def test_set_viscosity_gives_existing_contacts_what_new_ones_get():
+    law = ContactLaw(mur_over_a=0.005)
+    bonded_pair(law)
+    compression.set_viscosity(0.1, 0.2)
+    old = O.interactions[0, 1].phys
+    O.reset()
+    new = bonded_pair(law, e_t=0.1, e_r=0.2)
+    assert (old.ct, old.cr) == pytest.approx((new.ct, new.cr), rel=1e-12) and old.ct > 0 and old.cr > 0

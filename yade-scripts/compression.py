@@ -1,0 +1,170 @@
+"""The stress-controlled periodic cell and the equilibration of one stage (run inside yade).
+
+PeriTriaxController drives the two in-plane cell lengths (dynamic cell, an
+equation of motion for the strain rate), the out-of-plane length stays fixed.
+Its goal is YADE's 3D stress, tension positive: scene.yade_stress converts the
+2D pressure (force per unit length, compression positive).
+
+Pressures here are reduced: p = a P / F0 with a = F0 = 1, K_N = kappa.  Without
+adhesion the force unit stays a K_N / kappa, so P / K_N = p / kappa.
+
+Strain-rate limit (Eqs. 4-5): eps_dot_max = I_a / T with T = sqrt(a m / F),
+F = F0, or a P without adhesion (section II D 2).
+Cell inertia: the cell's strain rate obeys d(eps_dot)/dt = (sigma - P) / M_w
+(2D stresses; YADE's `mass` is M_w / L_z); M_w is chosen so that an imbalance
+equal to the imposed pressure (at least F1 / (100 a), for P = 0) brings the
+strain rate to its limit in Loading.cell_response times T.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+from yade import O
+from yade.wrapper import CohPowderLaw, PeriTriaxController
+
+import measure
+import scene
+from equilibrium import Residuals, Tolerances
+from params import ContactLaw, Loading
+
+
+class NotEquilibrated(RuntimeError):
+    """A stage did not reach equilibrium within its time budget."""
+
+
+def tolerances(loading: Loading) -> Tolerances:
+    return Tolerances(loading.tol_force, loading.tol_moment, loading.tol_stress, loading.tol_kinetic)
+
+
+def inertial_time(f0: float, p: float) -> float:
+    """T = sqrt(a m / F) with F = F0, or a P without adhesion (a = m = 1)."""
+    force = f0 if f0 > 0 else p
+    if force <= 0:
+        raise ValueError("no inertial time without adhesion and without pressure")
+    return 1.0 / math.sqrt(force)
+
+
+def controller(loading: Loading) -> PeriTriaxController:
+    """The cell controller, x and y stress-controlled, z at zero strain; idle (dead) until set_pressure."""
+    return PeriTriaxController(
+        label="triax",
+        dynCell=True,
+        stressMask=0b011,
+        goal=(0, 0, 0),
+        maxStrainRate=(0, 0, 1),
+        growDamping=loading.cell_damping,
+        relStressTol=-1,  # never "goal reached": the program, not doneHook, decides
+        absStressTol=-1,
+        dead=True,
+    )
+
+
+def the_controller() -> PeriTriaxController:
+    for e in O.engines:
+        if isinstance(e, PeriTriaxController):
+            return e
+    raise RuntimeError("the scene has no PeriTriaxController")
+
+
+def current_f0() -> float:
+    return O.materials[0].f0
+
+
+def set_pressure(p: float, loading: Loading) -> None:
+    """Impose the 2D pressure p on both axes, with the rate limit and cell mass of that pressure."""
+    f0 = current_f0()
+    t = inertial_time(f0, p)
+    rate = loading.i_a / t
+    m_wall = max(p, 0.01 * max(f0, p)) * loading.cell_response * t / rate
+    c = the_controller()
+    c.goal = (scene.yade_stress(p), scene.yade_stress(p), 0)
+    c.maxStrainRate = (rate, rate, 1)
+    c.mass = m_wall / O.cell.hSize[2, 2]
+    c.dead = False
+
+
+def set_viscosity(e_t: float, e_r: float) -> None:
+    """Tangential and rolling contact viscosities (restitutions e_t, e_r; 1 = none), in the
+    material and in every existing interaction, with the Ip2 functor's rule:
+    c_T = 2 zeta(e_T) sqrt(K_T m_red / 3), c_R = 2 zeta(e_R) sqrt(K_R I_red)."""
+    mat = O.materials[0]
+    if (mat.eT, mat.eR) == (e_t, e_r):
+        return
+    mat.eT, mat.eR = e_t, e_r
+    for i in O.interactions:
+        if not i.isReal:
+            continue
+        s1, s2 = O.bodies[i.id1].state, O.bodies[i.id2].state
+        p = i.phys
+        m_red = s1.mass * s2.mass / (s1.mass + s2.mass)
+        i_red = s1.inertia[2] * s2.inertia[2] / (s1.inertia[2] + s2.inertia[2])
+        p.ct = CohPowderLaw.dampingCoefficient(e_t, m_red / 3, p.ks) if e_t < 1 else 0.0
+        p.cr = CohPowderLaw.dampingCoefficient(e_r, i_red, p.kr) if e_r < 1 and p.kr > 0 else 0.0
+
+
+def fix_cell() -> None:
+    the_controller().dead = True
+    O.cell.velGrad = ((0, 0, 0), (0, 0, 0), (0, 0, 0))
+
+
+def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True):
+    """O.run in chunks of interval_steps until check() is true; then, or at max_steps when not strict, return.
+
+    check() returns (done, result); result is returned.  Strict: NotEquilibrated at max_steps.
+    """
+    start = O.iter
+    while True:
+        O.run(interval_steps, True)
+        done, result = check()
+        if done:
+            return result
+        if progress:
+            progress()
+        if O.iter - start >= max_steps:
+            if strict:
+                raise NotEquilibrated(f"{what}: not reached after {O.iter - start} steps")
+            return result
+
+
+class Progress:
+    """One line every `every` seconds of wall time: what the run is doing and how far it is."""
+
+    def __init__(self, label: str, every: float = 30.0):
+        self.label, self.every, self.last = label, every, time.time()
+        self.start_iter, self.start_wall = O.iter, time.time()
+
+    def __call__(self, text: str = "") -> None:
+        now = time.time()
+        if now - self.last >= self.every:
+            self.last = now
+            rate = (O.iter - self.start_iter) / max(now - self.start_wall, 1e-9)
+            print(f"  [{self.label}] t = {O.time:.1f} T0, Phi = {measure.solid_fraction():.4f}, {rate:.0f} steps/s {text}", flush=True)
+
+
+def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | None = None, strict: bool = True) -> Residuals:
+    """Impose p and run until the four criteria of section II D 1 hold (checked every check_interval).
+
+    max_time (inertial times; default loading.max_stage_time): NotEquilibrated then, or,
+    when not strict, the residuals at that time.
+    """
+    set_viscosity(loading.e_t, loading.e_r)
+    set_pressure(p, loading)
+    tol = tolerances(loading)
+    f0 = current_f0()
+    t = inertial_time(f0, p)
+    interval = max(1, round(loading.check_interval * t / O.dt))
+    max_steps = round((loading.max_stage_time if max_time is None else max_time) * t / O.dt)
+    progress = Progress(label or f"p = {p:.4g}")
+    last = {}
+
+    def check():
+        r = measure.current_residuals(p, f0)
+        last["r"] = r
+        return r.equilibrated(tol), r
+
+    def report():
+        ratios = last["r"].ratios(tol)
+        progress("residual/tolerance: " + ", ".join(f"{k} {v:.2g}" for k, v in ratios.items()))
+
+    return run_checking(check, interval, max_steps, f"equilibrium at p = {p:.6g}", report, strict)

@@ -1,0 +1,78 @@
+"""What the compression program measures on the current scene (run inside yade).
+
+Cheap enough to call every few thousand steps: one pass over the bodies and one
+over the interactions, in Python.  Stresses are 2D (force per unit length),
+compression positive; the kinetic energy counts velocities relative to the
+cell's affine field (the part the paper's criterion is about, section II D 1).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from yade import O
+
+import scene
+from equilibrium import Residuals, residuals
+
+
+def disks():
+    return [b for b in O.bodies if b is not None]
+
+
+def solid_fraction() -> float:
+    """Phi = sum(pi r^2) / (L1 L2): 2D areas."""
+    h = O.cell.hSize
+    return sum(math.pi * b.shape.radius**2 for b in disks()) / (h[0, 0] * h[1, 1])
+
+
+def kinetic_energy_per_grain() -> float:
+    """(1/N) sum (m |v - L x|^2 / 2 + I omega^2 / 2), L = O.cell.velGrad."""
+    grad = O.cell.velGrad
+    e = 0.0
+    bs = disks()
+    for b in bs:
+        s = b.state
+        u = s.vel - grad * s.pos
+        e += 0.5 * s.mass * (u[0] ** 2 + u[1] ** 2) + 0.5 * s.inertia[2] * s.angVel[2] ** 2
+    return e / len(bs)
+
+
+def current_residuals(pressure: float, f0: float) -> Residuals:
+    """The four equilibrium residuals of section II D 1 at the 2D pressure `pressure`."""
+    bs = disks()
+    forces = np.array([tuple(O.forces.f(b.id))[:2] for b in bs])
+    moments = np.array([O.forces.t(b.id)[2] for b in bs])
+    s = scene.stress_2d()
+    return residuals(forces, moments, (s[0][0], s[1][1]), pressure, kinetic_energy_per_grain(), f0)
+
+
+def coordination() -> dict:
+    """Interaction counts per disk: z (contacts and distant attractions), contacts only, distant pairs."""
+    n = len(disks())
+    contacts = distant = 0
+    for i in O.interactions:
+        if i.isReal:
+            if i.phys.isContact:
+                contacts += 1
+            else:
+                distant += 1
+    return dict(z=2.0 * (contacts + distant) / n, z_contacts=2.0 * contacts / n, n_distant=distant)
+
+
+def cluster_count(contacts_only: bool = True) -> int:
+    """Number of clusters of disks connected through contacts (periodic images included)."""
+    parent = {b.id: b.id for b in disks()}
+
+    def root(k):
+        while parent[k] != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    for i in O.interactions:
+        if i.isReal and (i.phys.isContact or not contacts_only):
+            r1, r2 = root(i.id1), root(i.id2)
+            if r1 != r2:
+                parent[r1] = r2
+    return len({root(k) for k in parent})

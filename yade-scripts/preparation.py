@@ -1,0 +1,69 @@
+"""The initial states of section II C (run inside yade).
+
+  fluid_scene     the hard-disk fluid at Phi_I in a fixed periodic cell, velocities zero;
+  maxwellian      type 2: Maxwellian velocities of mean quadratic velocity V0 (Eq. 3),
+                  zero total momentum (nothing would damp a drift of the centre of mass);
+  aggregate       type 2: free evolution in the fixed cell until all disks form one
+                  cluster (connectivity through contacts, across the periodic boundaries).
+Type 1 and cohesionless samples then go straight to pressure control
+(compression.equilibrate at the first pressure), type 2 ones first through P = 0.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from yade import O, Vector3
+
+import compression
+import fluid
+import measure
+import scene
+from params import ContactLaw, Loading, Preparation
+
+#: smallest disk radius of diameters uniform in [a/2, a]: sets the time step and the
+#: detection range, whatever the radii drawn (so that seeds share the numerics)
+R_MIN = 0.25
+
+
+def fluid_scene(law: ContactLaw, prep: Preparation, loading: Loading) -> np.random.Generator:
+    """Build the scene: fluid, material, engines (cell controller idle), time step. Returns the rng for what follows."""
+    rng = np.random.default_rng(prep.seed)
+    f = fluid.hard_disk_fluid(prep.n, prep.phi_i, rng, d_min=2 * R_MIN, d_max=1.0)
+    O.reset()
+    scene.periodic_cell(*f.box)
+    mat = scene.material(law)
+    for (x, y), r in zip(f.positions, f.radii):
+        scene.add_disk(float(x), float(y), float(r), mat)
+    O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
+    O.dt = law.time_step(loading.dt_safety, R_MIN)
+    return rng
+
+
+def maxwellian(v0: float, rng: np.random.Generator) -> None:
+    """Velocity components Gaussian, total momentum zero, then scaled so that <|v|^2> = V0^2 exactly."""
+    bodies = [b for b in O.bodies]
+    v = rng.normal(size=(len(bodies), 2))
+    m = np.array([b.state.mass for b in bodies])
+    v -= (m[:, None] * v).sum(axis=0) / m.sum()
+    v *= v0 / math.sqrt((v**2).sum(axis=1).mean())
+    for b, (vx, vy) in zip(bodies, v):
+        b.state.vel = Vector3(float(vx), float(vy), 0)
+
+
+def aggregate(loading: Loading, label: str = "aggregation") -> int:
+    """Run in the fixed cell until one cluster remains; returns the steps taken."""
+    compression.fix_cell()
+    compression.set_viscosity(1.0, 1.0)  # the paper's law: normal viscosity only
+    interval = max(1, round(loading.check_interval / O.dt))
+    progress = compression.Progress(label)
+    start = O.iter
+    counts = {}
+
+    def one_cluster():
+        counts["n"] = measure.cluster_count()
+        return counts["n"] == 1, counts["n"]
+
+    compression.run_checking(one_cluster, interval, round(loading.aggregation_time / O.dt),
+                             "aggregation into a single cluster", lambda: progress(f"{counts['n']} clusters"))
+    return O.iter - start

@@ -1,0 +1,53 @@
+"""Run (or resume) the study of one row of a parameter table.  Run by yade:
+
+    yade -n -x yade-scripts/run_sample.py TABLE LINE [--until STAGE] [--out FOLDER]
+    yade-batch TABLE yade-scripts/run_sample.py     (one job per row; YADE_BATCH=TABLE:LINE)
+
+The whole table is checked first: a bad row anywhere stops every job before any
+simulation.  Output goes to FOLDER, by default results/<table name>/<row description>/
+(study.py says what is in it).  Rerunning the same command resumes after the last
+finished stage.  Exit status 1 with a message if a stage diverges or does not
+reach equilibrium; the states already saved are kept.
+"""
+import argparse
+import os
+import sys
+from pathlib import Path
+
+# yade runs the script with exec: __file__ is yade's own, sys.argv[0] is this script
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+
+from study import ROOT, Study, StudyError  # noqa: E402
+from table import TableError, check_table, row_at  # noqa: E402
+
+
+def arguments(argv):
+    p = argparse.ArgumentParser(prog="run_sample.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("table", nargs="?", help="parameter table (yade-batch format)")
+    p.add_argument("line", nargs="?", type=int, help="line of the table")
+    p.add_argument("--until", help="stop after this stage")
+    p.add_argument("--out", help="output folder (default results/<table>/<description>)")
+    a = p.parse_args(argv)
+    if a.table is None and os.environ.get("YADE_BATCH"):
+        table, line = os.environ["YADE_BATCH"].rsplit(":", 1)
+        a.table, a.line = table, int(line)
+    if a.table is None or a.line is None:
+        p.error("give TABLE and LINE (or run under yade-batch)")
+    return a
+
+
+def main(argv):
+    a = arguments(argv)
+    try:
+        check_table(a.table)
+        row = row_at(a.table, a.line)
+    except TableError as e:
+        sys.exit(f"error: {e}")
+    out = Path(a.out) if a.out else ROOT / "results" / Path(a.table).stem / row.description
+    try:
+        Study(row, out).run(until=a.until)
+    except StudyError as e:
+        sys.exit(f"error: {e}")
+
+
+main(sys.argv[1:])

@@ -1,0 +1,253 @@
+"""A sample's study as an explicit list of stages, saved and resumed (run inside yade).
+
+A stage starts from the saved state of its parent stage and ends in an
+equilibrated state (section II D 1), which is saved three ways, in this order:
+  checkpoints/<stage>.yade.gz  YADE's binary save, to resume from (not committed);
+  states/<stage>.npz           the engine-free state file the analyses read;
+  summary.csv                  one row: pressure, Phi, coordination, the four
+                               residuals, steps, simulated and wall time, provenance.
+A stage is done when its summary row exists.  Every stage, resumed or not, starts
+by loading its parent's checkpoint, so an interrupted and resumed study takes the
+same steps as an uninterrupted one (bitwise on one thread).
+
+Pressures: `pressure` is reduced, a P / F0 (force unit a K_N / kappa without
+adhesion), compression positive; the summary also gives P* and P / K_N.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import math
+import os
+import platform
+import subprocess
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from yade import O
+
+import compression
+import export
+import measure
+import preparation
+from params import ContactLaw, Loading, Preparation, pressure_ladder
+from table import Row
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SUMMARY_COLUMNS = (
+    "stage", "parent", "branch", "pressure", "p_star", "p_over_kn", "f0", "phi", "z", "z_contacts", "n_distant",
+    "res_force", "res_moment", "res_stress", "res_kinetic", "f1", "equilibrated",
+    "steps", "sim_time", "wall_time_s", "iter", "cell_l1", "cell_l2", "git", "yade", "threads",
+)
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One step of the study: `action` turns the parent's state into this stage's state."""
+
+    name: str
+    parent: str | None
+    branch: str  # prep, load, unload, tamp, reload
+    action: Callable[[], object]  # returns the final Residuals, or None when the stage has no equilibrium
+
+
+class StudyError(RuntimeError):
+    """The study cannot go on (bad results folder, diverged or unequilibrated stage)."""
+
+
+# --- the programs ---------------------------------------------------------------------------
+
+def _name(k: int, branch: str, p_display: float) -> str:
+    return f"{k:02d}-{branch}-p{p_display:.4g}"
+
+
+def stages(row: Row) -> list[Stage]:
+    """The explicit stage list of a table row (section II C-D, Loading's docstring)."""
+    law, prep, loading = row.law, row.prep, row.loading
+    unit = 1.0 if law.cohesive else law.kappa  # reduced pressure per unit of the displayed one
+    ladder = pressure_ladder(prep.first_pressure, loading.highest_pressure(prep), loading.p_factor)
+    eq = lambda p_display, label: (lambda: compression.equilibrate(p_display * unit, loading, label))  # noqa: E731
+    out: list[Stage] = []
+
+    def add(name, branch, action):
+        out.append(Stage(name, out[-1].name if out else None, branch, action))
+
+    first = _name(0, "load", ladder[0])
+    if prep.kind == "type2":
+        def build_and_aggregate():
+            rng = preparation.fluid_scene(law, prep, loading)
+            preparation.maxwellian(prep.v0_over_vstar * law.velocity_scale(), rng)
+            preparation.aggregate(loading)
+        add("prep-aggregated", "prep", build_and_aggregate)
+        add("prep-p0", "prep", lambda: compression.equilibrate(0.0, loading, "P = 0", max_time=loading.p0_time, strict=False))
+        add(first, "load", eq(ladder[0], first))
+    else:
+        def build_and_compress():
+            preparation.fluid_scene(law, prep, loading)
+            return compression.equilibrate(ladder[0] * unit, loading, first)
+        add(first, "load", build_and_compress)
+    if loading.program == "preparation":
+        return out
+    for k, p in enumerate(ladder[1:], start=1):
+        add(_name(k, "load", p), "load", eq(p, _name(k, "load", p)))
+    top = len(ladder) - 1
+    if loading.program == "consolidation":
+        for k, p in enumerate(reversed(ladder[:-1]), start=top + 1):
+            add(_name(k, "unload", p), "unload", eq(p, _name(k, "unload", p)))
+    elif loading.program == "moist_tamping":
+        p_top = ladder[-1]
+
+        def adhesion_off():
+            set_adhesion(0.0)
+            return compression.equilibrate(p_top, loading, "F0 = 0")
+        add(f"{top + 1:02d}-tamp-f0off", "tamp", adhesion_off)
+        # from here P / K_N: the same ratio steps down to tamped_pressure
+        rungs = [q / law.kappa for q in pressure_ladder(loading.tamped_pressure * law.kappa, p_top, loading.p_factor)]
+        down = [q for q in reversed(rungs) if q < p_top / law.kappa * (1 - 1e-3)]
+        for k, q in enumerate(down, start=top + 2):
+            add(_name(k, "tamp", q), "tamp", (lambda q=q, k=k: compression.equilibrate(q * law.kappa, loading, _name(k, "tamp", q))))
+    elif loading.program == "reload":
+        for j, p_c in enumerate(loading.unload_from):
+            i_c = min(range(len(ladder)), key=lambda i: abs(ladder[i] / p_c - 1))
+            parent = _name(i_c, "load", ladder[i_c])
+            branch = f"u{j}"
+            rungs = list(reversed(ladder[:i_c]))
+            if j == len(loading.unload_from) - 1:
+                rungs += ladder[1:]  # reloaded back up to p_max
+            prev = parent
+            for s, p in enumerate(rungs):
+                name = f"{branch}-{s:02d}-p{p:.4g}"
+                out.append(Stage(name, prev, branch, eq(p, name)))
+                prev = name
+    return out
+
+
+def set_adhesion(f0: float) -> None:
+    """Set F0 in the material and in every interaction (the moist-tamping experiment, section III E)."""
+    O.materials[0].f0 = f0
+    for i in O.interactions:
+        if i.isReal:
+            i.phys.f0 = f0
+
+
+# --- provenance -----------------------------------------------------------------------------
+
+def git_revision() -> str:
+    try:
+        rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True).stdout.strip()
+        return rev + ("+dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def yade_version() -> str:
+    import yade.config
+    return str(yade.config.version)
+
+
+def parameters(row: Row) -> dict:
+    return dict(description=row.description, law=dataclasses.asdict(row.law), preparation=dataclasses.asdict(row.prep),
+                loading=dataclasses.asdict(row.loading))
+
+
+# --- the runner -----------------------------------------------------------------------------
+
+class Study:
+    """The stages of one table row, run into folder `out` and resumed from it."""
+
+    def __init__(self, row: Row, out: Path, log=print):
+        self.row, self.out, self.log = row, Path(out), log
+        self.stages = stages(row)
+        self.by_name = {s.name: s for s in self.stages}
+        self.summary = self.out / "summary.csv"
+
+    def checkpoint(self, name: str) -> Path:
+        return self.out / "checkpoints" / f"{name}.yade.gz"
+
+    def state_file(self, name: str) -> Path:
+        return self.out / "states" / f"{name}.npz"
+
+    def done(self) -> dict:
+        """{stage: summary row} of the stages already done."""
+        if not self.summary.is_file():
+            return {}
+        with open(self.summary, newline="") as f:
+            return {r["stage"]: r for r in csv.DictReader(f)}
+
+    def _claim_folder(self) -> None:
+        """Refuse a folder that holds a run with other parameters; record this run's parameters."""
+        (self.out / "checkpoints").mkdir(parents=True, exist_ok=True)
+        (self.out / "states").mkdir(exist_ok=True)
+        params_file = self.out / "parameters.json"
+        mine = parameters(self.row)
+        if params_file.is_file():
+            theirs = json.loads(params_file.read_text())
+            if theirs != json.loads(json.dumps(mine)):
+                raise StudyError(f"{self.out} holds a run with other parameters ({params_file}); use another folder or remove it")
+        else:
+            params_file.write_text(json.dumps(mine, indent=1, sort_keys=True) + "\n")
+
+    def run(self, until: str | None = None) -> None:
+        """Run every stage not yet done (up to and including `until`)."""
+        self._claim_folder()
+        done = self.done()
+        for stage in self.stages:
+            if stage.name in done:
+                continue
+            if stage.parent is not None and not self.checkpoint(stage.parent).is_file():
+                raise StudyError(f"stage {stage.name}: the state of its parent stage {stage.parent} is missing ({self.checkpoint(stage.parent)})")
+            self._run_stage(stage)
+            if stage.name == until:
+                break
+        self.log(f"{self.row.description}: all {len(self.stages)} stages done" if len(self.done()) == len(self.stages)
+                 else f"{self.row.description}: stopped after {until}")
+
+    def _run_stage(self, stage: Stage) -> None:
+        self.log(f"{self.row.description}: stage {stage.name} (from {stage.parent or 'the initial fluid'})")
+        if stage.parent is not None:
+            O.load(str(self.checkpoint(stage.parent)))
+        iter0, time0, wall0 = O.iter, O.time, time.time()
+        try:
+            res = stage.action()
+        except compression.NotEquilibrated as e:
+            raise StudyError(f"stage {stage.name}: {e}; the last saved state is {stage.parent}") from None
+        except RuntimeError as e:
+            raise StudyError(f"stage {stage.name} stopped: {e}; the last saved state is {stage.parent}") from None
+        wall = time.time() - wall0
+        row = self._summary_row(stage, res, O.iter - iter0, O.time - time0, wall)
+        tmp = self.checkpoint(stage.name).with_suffix(".part.gz")
+        O.save(str(tmp))
+        os.replace(tmp, self.checkpoint(stage.name))
+        export.write(self.state_file(stage.name), meta=dict(parameters(self.row), stage=row))
+        self._append(row)
+        self.log(f"  done in {wall:.0f} s, {row['steps']} steps: Phi = {row['phi']:.4f}, z = {row['z']:.3f}")
+
+    def _summary_row(self, stage, res, steps, sim_time, wall) -> dict:
+        c = compression.the_controller()
+        f0 = compression.current_f0()
+        pressure = -c.goal[0] * O.cell.hSize[2, 2] if not c.dead else 0.0
+        h = O.cell.hSize
+        row = dict(stage=stage.name, parent=stage.parent or "", branch=stage.branch, pressure=pressure,
+                   p_star=pressure / f0 if f0 > 0 else math.nan, p_over_kn=pressure / O.materials[0].kn, f0=f0,
+                   phi=measure.solid_fraction(), **measure.coordination(),
+                   steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
+                   git=git_revision(), yade=yade_version(), threads=O.numThreads)
+        if res is None:
+            row.update(res_force=math.nan, res_moment=math.nan, res_stress=math.nan, res_kinetic=math.nan, f1=math.nan, equilibrated="")
+        else:
+            row.update(res_force=res.force, res_moment=res.moment, res_stress=res.stress, res_kinetic=res.kinetic, f1=res.f1,
+                       equilibrated=res.equilibrated(compression.tolerances(self.row.loading)))
+        return row
+
+    def _append(self, row: dict) -> None:
+        new = not self.summary.is_file()
+        with open(self.summary, "a", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=SUMMARY_COLUMNS)
+            if new:
+                w.writeheader()
+            w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
