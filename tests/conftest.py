@@ -15,7 +15,7 @@ PREFIX = Path(os.environ.get("COHPOWDER_YADE_PREFIX", ROOT / ".yade" / "install"
 _py = sorted(PREFIX.glob("lib/*/yade/py"))
 if not _py:
     raise RuntimeError(f"no YADE build under {PREFIX}: run `make yade` first")
-sys.path[:0] = [str(_py[0]), str(ROOT / "yade-scripts"), str(ROOT / "tests")]
+sys.path[:0] = [str(_py[0]), str(ROOT / "yade-scripts"), str(ROOT / "tests"), str(ROOT / "analysis")]
 
 # one OpenMP thread, as `yade -j1` (the study's default): deterministic, and two threads
 # are slower at these sizes (they spin while another process holds the second core)

@@ -121,9 +121,9 @@ def test_the_strain_rate_never_exceeds_the_inertia_parameter_limit():
     law = ContactLaw()
     lo = Loading(i_a=0.05)
     preparation.fluid_scene(law, Preparation(kind="type1", n=40, seed=1), lo)
-    compression.set_pressure(0.01, lo)
+    compression.set_pressure(1.0, lo)  # P* = 1: the cell (as heavy as the disks) reaches the limit within 1.5 T0
     rates = []
-    for _ in range(400):
+    for _ in range(500):
         O.run(50, True)
         rates.append(max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1])))
     assert max(rates) == pytest.approx(0.05, rel=1e-9)  # eps_dot_max T0 = I_a, reached, never passed

@@ -10,10 +10,9 @@ adhesion the force unit stays a K_N / kappa, so P / K_N = p / kappa.
 
 Strain-rate limit (Eqs. 4-5): eps_dot_max = I_a / T with T = sqrt(a m / F),
 F = F0, or a P without adhesion (section II D 2).
-Cell inertia: the cell's strain rate obeys d(eps_dot)/dt = (sigma - P) / M_w
-(2D stresses; YADE's `mass` is M_w / L_z); M_w is chosen so that an imbalance
-equal to the imposed pressure (at least F1 / (100 a), for P = 0) brings the
-strain rate to its limit in Loading.cell_response times T.
+Cell inertia (Parrinello-Rahman-like): the strain rate of each in-plane axis obeys
+d(eps_dot)/dt = (sigma - P) / M_w (2D stresses; YADE's `mass` is M_w / L_z), with
+M_w = Loading.cell_mass times the total mass of the disks.
 """
 from __future__ import annotations
 
@@ -72,11 +71,11 @@ def current_f0() -> float:
 
 
 def set_pressure(p: float, loading: Loading) -> None:
-    """Impose the 2D pressure p on both axes, with the rate limit and cell mass of that pressure."""
+    """Impose the 2D pressure p on both axes, with the strain-rate limit of that pressure (Eqs. 4-5)."""
     f0 = current_f0()
     t = inertial_time(f0, p)
     rate = loading.i_a / t
-    m_wall = max(p, 0.01 * max(f0, p)) * loading.cell_response * t / rate
+    m_wall = loading.cell_mass * sum(b.state.mass for b in O.bodies)
     c = the_controller()
     c.goal = (scene.yade_stress(p), scene.yade_stress(p), 0)
     c.maxStrainRate = (rate, rate, 1)
@@ -142,13 +141,22 @@ class Progress:
             print(f"  [{self.label}] t = {O.time:.1f} T0, Phi = {measure.solid_fraction():.4f}, {rate:.0f} steps/s {text}", flush=True)
 
 
+def quenchable(ratios: dict) -> bool:
+    """The packing has stopped rearranging: kinetic energy and stress both within 10 tolerances."""
+    return ratios["kinetic"] < 10 and ratios["stress"] < 10
+
+
 def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | None = None, strict: bool = True) -> Residuals:
     """Impose p and run until the four criteria of section II D 1 hold (checked every check_interval).
+
+    Two phases: the paper's law (normal viscosity only) while the packing rearranges,
+    then, once it has stopped (quenchable) or after loading.quench_time, the tangential
+    and rolling viscosities e_t, e_r damp the elastic vibrations it leaves undamped.
 
     max_time (inertial times; default loading.max_stage_time): NotEquilibrated then, or,
     when not strict, the residuals at that time.
     """
-    set_viscosity(loading.e_t, loading.e_r)
+    set_viscosity(1.0, 1.0)  # the paper's law while the packing rearranges
     set_pressure(p, loading)
     tol = tolerances(loading)
     f0 = current_f0()
@@ -156,15 +164,20 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
     interval = max(1, round(loading.check_interval * t / O.dt))
     max_steps = round((loading.max_stage_time if max_time is None else max_time) * t / O.dt)
     progress = Progress(label or f"p = {p:.4g}")
-    last = {}
+    quench_step = O.iter + round(loading.quench_time * t / O.dt)
+    last = {"quenched": False}
 
     def check():
         r = measure.current_residuals(p, f0)
         last["r"] = r
+        if not last["quenched"] and (quenchable(r.ratios(tol)) or O.iter >= quench_step):
+            set_viscosity(loading.e_t, loading.e_r)
+            last["quenched"] = True
         return r.equilibrated(tol), r
 
     def report():
         ratios = last["r"].ratios(tol)
-        progress("residual/tolerance: " + ", ".join(f"{k} {v:.2g}" for k, v in ratios.items()))
+        progress("residual/tolerance: " + ", ".join(f"{k} {v:.2g}" for k, v in ratios.items())
+                 + (", quenched" if last["quenched"] else ""))
 
     return run_checking(check, interval, max_steps, f"equilibrium at p = {p:.6g}", report, strict)

@@ -196,20 +196,26 @@ class Loading:
     i_a             inertia parameter I_a = eps_dot_max T0 (Eqs. 4-5), with a P in
                     place of F0 without adhesion (section II D 2).
     dt_safety       safety factor c of the time step dt = c sqrt(m_min / K_max).
-    cell_response   cell inertia: a stress imbalance equal to the imposed pressure
-                    (at least F1 / (100 a)) accelerates the cell strain rate to its
-                    limit in cell_response inertial times (T0, or sqrt(a m / (a P))
-                    without adhesion).
+    cell_mass       mass of the cell's equation of motion, in units of the total
+                    mass of the disks (1: Parrinello and Rahman's usual choice, and
+                    YADE's default).  The paper does not give it; it matters for
+                    type 1 samples, which the cell compresses from the fluid: at
+                    N = 200 with RR, Phi = 0.641 for a cell 500 times lighter, 0.677
+                    for about this one (the paper: 0.688 at N = 1400).
     cell_damping    PeriTriaxController.growDamping of the cell's equation of motion
                     (the grains themselves are not damped).
-    e_t, e_r        restitutions of a tangential and a rolling contact viscosity used
-                    under pressure control (CohPowderMat.eT, eR), NOT in the paper's
-                    law: 1 = none.  With the normal viscosity alone the vibrations
-                    of loose networks that do not change any gap (tangential, and
-                    rolling with RR) are not damped, and equilibrium is not reached
-                    (forces stay 100 times the tolerance after 150 T0 at N = 200).
+    e_t, e_r        restitutions of a tangential and a rolling contact viscosity
+                    (CohPowderMat.eT, eR), NOT in the paper's law: 1 = none.  With the
+                    normal viscosity alone the vibrations of loose networks that
+                    change no gap (tangential, and rolling with RR) are not damped,
+                    and equilibrium is not reached (N = 200, type 1 with RR: forces
+                    100 times the tolerance after 150 T0).  They are switched on only
+                    to end a stage, once the packing has stopped rearranging (kinetic
+                    energy and stress within 10 tolerances) or after
+                    quench_time: used from the start, they make contacts stickier and
+                    the type 1 packing looser (N = 200, RR: Phi 0.620 against 0.657).
                     Both vanish at rest: equilibrium states obey the paper's static law.
-                    Free aggregation (type 2) runs without them.
+    quench_time     longest time, in inertial times, before e_t and e_r are switched on.
     tol_force, tol_moment, tol_stress, tol_kinetic
                     equilibrium tolerances of section II D 1, in units of F1,
                     F1 a, F1 / a, F1 a.
@@ -232,10 +238,11 @@ class Loading:
     tamped_pressure: float = 1e-5
     i_a: float = 0.05
     dt_safety: float = DT_SAFETY
-    cell_response: float = 1.0
+    cell_mass: float = 1.0
     cell_damping: float = 0.25
     e_t: float = 0.1
     e_r: float = 0.1
+    quench_time: float = 200.0
     tol_force: float = 1e-5
     tol_moment: float = 1e-5
     tol_stress: float = 1e-5
@@ -255,11 +262,11 @@ class Loading:
         _check(self.tamped_pressure > 0, f"tamped_pressure must be > 0, got {self.tamped_pressure}")
         _check(0 < self.i_a <= 1, f"i_a must be in (0, 1], got {self.i_a}")
         _check(0 < self.dt_safety <= 0.3, f"dt_safety must be in (0, 0.3] (the guard's limit), got {self.dt_safety}")
-        _check(self.cell_response > 0, f"cell_response must be > 0, got {self.cell_response}")
+        _check(self.cell_mass > 0, f"cell_mass must be > 0, got {self.cell_mass}")
         _check(0 <= self.cell_damping < 1, f"cell_damping must be in [0, 1), got {self.cell_damping}")
         _check(0 < self.e_t <= 1, f"e_t must be in (0, 1], got {self.e_t}")
         _check(0 < self.e_r <= 1, f"e_r must be in (0, 1], got {self.e_r}")
-        for name in ("tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time"):
+        for name in ("tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time", "quench_time"):
             _check(getattr(self, name) > 0, f"{name} must be > 0, got {getattr(self, name)}")
 
     def highest_pressure(self, prep: Preparation) -> float:

@@ -6,6 +6,8 @@ equilibrated state (section II D 1), which is saved three ways, in this order:
   states/<stage>.npz           the engine-free state file the analyses read;
   summary.csv                  one row: pressure, Phi, coordination, the four
                                residuals, steps, simulated and wall time, provenance.
+The folder also holds parameters.json (the row's parameters) and stages.json (the
+planned stages, so that a report can tell missing ones).
 A stage is done when its summary row exists.  Every stage, resumed or not, starts
 by loading its parent's checkpoint, so an interrupted and resumed study takes the
 same steps as an uninterrupted one (bitwise on one thread).
@@ -191,6 +193,8 @@ class Study:
                 raise StudyError(f"{self.out} holds a run with other parameters ({params_file}); use another folder or remove it")
         else:
             params_file.write_text(json.dumps(mine, indent=1, sort_keys=True) + "\n")
+        plan = [dict(stage=s.name, parent=s.parent, branch=s.branch) for s in self.stages]
+        (self.out / "stages.json").write_text(json.dumps(plan, indent=1) + "\n")
 
     def run(self, until: str | None = None) -> None:
         """Run every stage not yet done (up to and including `until`)."""

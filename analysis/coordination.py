@@ -1,0 +1,56 @@
+"""Coordination numbers of an equilibrated state (section II C, V A 2; Fig. 17).
+
+With N = F_N^e + F_N^a + F_N^v the total normal force of an interaction
+(compression positive) and the equilibrium tolerance eps F1 (eps = 1e-5,
+F1 = max(F0, P a)):
+  z+  interactions with N >  eps F1, per disk (compressive);
+  z-  interactions with N < -eps F1, per disk (tensile; distant attractions included);
+  z0  interactions with |N| <= eps F1, per disk;
+  z = z+ + z- + z0 counts every interaction, contacts and distant attractions.
+Rattlers (section III A, cohesionless packings): disks with fewer than two
+force-carrying interactions (|N| > eps F1), removed recursively; x0 is their
+fraction, and the backbone coordination z* = (2 M_bb) / (N - N_rattlers), M_bb
+the force-carrying interactions between non-rattlers, equal to z/(1 - x0) when
+z counts force-carrying interactions only (the definition used here).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def split(state, f1: float, eps: float = 1e-5) -> dict:
+    """z, z+, z-, z0 per disk, and the number of distant attractive pairs."""
+    n = len(state.radius)
+    fn = state.fn
+    tol = eps * f1
+    return dict(
+        z=2.0 * len(fn) / n,
+        z_plus=2.0 * int((fn > tol).sum()) / n,
+        z_minus=2.0 * int((fn < -tol).sum()) / n,
+        z_zero=2.0 * int((np.abs(fn) <= tol).sum()) / n,
+        n_distant=int((~state.contact).sum()),
+    )
+
+
+def rattlers(ids: np.ndarray, carrying: np.ndarray, n: int) -> np.ndarray:
+    """Boolean mask of rattlers: fewer than two force-carrying interactions, removed recursively."""
+    ids = ids[carrying]
+    rattler = np.zeros(n, dtype=bool)
+    while True:
+        keep = ~(rattler[ids[:, 0]] | rattler[ids[:, 1]])
+        count = np.bincount(ids[keep].ravel(), minlength=n)
+        new = (count < 2) & ~rattler
+        if not new.any():
+            return rattler
+        rattler |= new
+
+
+def backbone(state, f1: float, eps: float = 1e-5) -> dict:
+    """x0 (rattler fraction) and the backbone coordination z* (section III A)."""
+    n = len(state.radius)
+    carrying = np.abs(state.fn) > eps * f1
+    r = rattlers(state.ids, carrying, n)
+    ids = state.ids[carrying]
+    between = ~(r[ids[:, 0]] | r[ids[:, 1]])
+    n_bb = n - int(r.sum())
+    return dict(x0=float(r.mean()), z_star=2.0 * int(between.sum()) / n_bb if n_bb else float("nan"))

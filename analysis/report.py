@@ -1,0 +1,177 @@
+"""The study's report: results/report/report.md with its figures, from whatever runs exist.
+
+    /usr/bin/python3 analysis/report.py [RESULTS] [OUT]     (make report)
+
+Reads every results/<study>/<sample>/ folder (analysis/samples.py), compares with
+the paper's values (analysis/paper_values.csv) and says which samples and stages
+exist and which are missing: a missing value shows as "missing", never as a number.
+Pressures: P* = a P / F0 for cohesive samples, P / K_N for cohesionless ones;
+stresses compression positive (the paper's convention).
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from samples import expected_stages, load_samples  # noqa: E402
+
+KIND_LABEL = {"type1": "type 1", "type2": "type 2", "cohesionless": "cohesionless"}
+
+
+def paper_values() -> pd.DataFrame:
+    return pd.read_csv(HERE / "paper_values.csv", comment="#")
+
+
+def paper(quantity: str, case: str):
+    v = paper_values()
+    row = v[(v.quantity == quantity) & (v.case == case)]
+    if row.empty:
+        raise KeyError(f"no paper value for {quantity}, {case}")
+    pm = row.plus_minus.iloc[0]
+    return float(row.value.iloc[0]), (float(pm) if pd.notna(pm) else None)
+
+
+def fmt(x, digits=3) -> str:
+    return "missing" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
+
+
+def deviation(mean, std, ref, ref_pm) -> str:
+    """Difference in units of the combined error bars, or a plain difference where either has none."""
+    if mean is None or math.isnan(mean):
+        return "missing"
+    if std is not None and ref_pm is not None and std > 0:
+        return f"{(mean - ref) / math.hypot(std, ref_pm):+.1f} sigma"
+    return f"{mean - ref:+.3f} (no combined error bar)"
+
+
+def mean_std(values):
+    values = [v for v in values if not math.isnan(v)]
+    if not values:
+        return None, None, 0
+    return float(np.mean(values)), (float(np.std(values, ddof=1)) if len(values) > 1 else None), len(values)
+
+
+def table_ii(df: pd.DataFrame) -> str:
+    """Phi (and z) at the lowest pressure, per kind, with and without RR (Table II, section II C)."""
+    lines = ["| sample type | RR | samples | Phi (this work) | Phi (paper) | deviation | z (this work) | z (paper, typical) |",
+             "|---|---|---|---|---|---|---|---|"]
+    for kind, case, pressure in [("cohesionless", "cohesionless {} P/K_N=1e-5", "P/K_N = 1e-5"), ("type1", "type 1 {} P*=0.01", "P* = 0.01"),
+                                 ("type2", "type 2 {} P*=0.01", "P* = 0.01")]:
+        for rr in (False, True):
+            sel = df[(df.kind == kind) & (df.rr == rr) & (df.mur_over_a <= 0.005) & (df.stage.str.startswith("00-load")) if len(df) else []]
+            sel = sel[sel.v0_over_vstar == 9.5] if len(sel) else sel
+            m, s, n = mean_std(list(sel.phi)) if len(sel) else (None, None, 0)
+            ref, ref_pm = paper("Phi", case.format("RR" if rr else "noRR"))
+            zm, _, _ = mean_std(list(sel.z)) if len(sel) else (None, None, 0)
+            zref = "" if kind == "cohesionless" else f"{paper('z', 'cohesive RR P*=0.01' if rr else 'cohesive noRR P*=0.01')[0]:.1f}"
+            phi = "missing" if m is None else (f"{m:.3f} +- {s:.3f}" if s is not None else f"{m:.3f} (one sample)")
+            lines.append(f"| {KIND_LABEL[kind]} ({pressure}) | {'yes' if rr else 'no'} | {n} | {phi} | {ref:.3f}"
+                         f"{f' +- {ref_pm:.3f}' if ref_pm else ''} | {deviation(m, s, ref, ref_pm)} | {fmt(zm, 2)} | {zref} |")
+    return "\n".join(lines)
+
+
+def phi_max(df: pd.DataFrame) -> str:
+    """Phi_max of the full consolidation cycle of type 2 samples with RR (section III B)."""
+    ref, ref_pm = paper("Phi_max", "type 2 RR")
+    sel = df[(df.kind == "type2") & df.rr & (df.mur_over_a == 0.005) & (df.program == "consolidation")] if len(df) else df
+    values = []
+    for sample, g in (sel.groupby("sample") if len(sel) else []):
+        if (g.branch == "unload").any() and g.stage.iloc[-1].endswith("unload-p0.01"):
+            values.append(float(g.phi.max()))
+    m, s, n = mean_std(values)
+    return (f"Phi_max of type 2 samples with RR after the full cycle to P* = 13.33 and back: "
+            f"{'missing (no finished cycle yet)' if m is None else f'{m:.4f}' + (f' +- {s:.4f}' if s else '') + f' over {n} sample(s)'}; "
+            f"paper {ref:.3f} +- {ref_pm:.3f}; deviation {deviation(m, s, ref, ref_pm)}.")
+
+
+def provenance(df: pd.DataFrame) -> str:
+    lines = ["| study | sample | kind | RR mu_R/a | N | seed | program | stages done / planned | steps | simulated time [T0] | wall time [h] | git | YADE | threads |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for (study, sample), g in df.groupby(["study", "sample"], sort=True):
+        planned = expected_stages(g.folder.iloc[0])
+        gits = ", ".join(sorted(set(g.git.astype(str))))
+        lines.append(f"| {study} | {sample} | {KIND_LABEL[g.kind.iloc[0]]} | {g.mur_over_a.iloc[0]:g} | {g.n.iloc[0]} | {g.seed.iloc[0]} | "
+                     f"{g.program.iloc[0]} | {len(g)} / {planned if planned else '?'} | {int(g.steps.sum())} | {g.sim_time.sum():.0f} | "
+                     f"{g.wall_time_s.sum() / 3600:.2f} | {gits} | {', '.join(sorted(set(g.yade.astype(str))))} | "
+                     f"{', '.join(sorted(set(g.threads.astype(str))))} |")
+    return "\n".join(lines)
+
+
+def stage_table(g: pd.DataFrame) -> str:
+    lines = ["| stage | pressure | Phi | z | z contacts | distant pairs | equilibrated | residuals force / moment / stress / kinetic (units of F1, F1 a, F1/a, F1 a) | steps | simulated [T0] | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for _, r in g.iterrows():
+        p = r.p_over_kn if r.f0 == 0 else r.p_star
+        unit = "P/K_N" if r.f0 == 0 else "P*"
+        res = " / ".join(f"{r[k] / r.f1:.1e}" if not math.isnan(r[k]) else "-" for k in ("res_force", "res_moment", "res_stress", "res_kinetic"))
+        lines.append(f"| {r.stage} | {unit} = {p:.4g} | {r.phi:.4f} | {r.z:.3f} | {r.z_contacts:.3f} | {int(r.n_distant)} | "
+                     f"{r.equilibrated if isinstance(r.equilibrated, str) or not (isinstance(r.equilibrated, float) and math.isnan(r.equilibrated)) else 'n/a'} | "
+                     f"{res} | {int(r.steps)} | {r.sim_time:.1f} | {r.wall_time_s:.0f} |")
+    return "\n".join(lines)
+
+
+def figure_phi(df: pd.DataFrame, out: Path) -> str:
+    """Phi against P* (cohesive, Figs. 5-8) and against P/K_N (cohesionless, Fig. 1): loading filled, unloading open."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, cohesive in zip(axes, (True, False)):
+        sel = df[(df.kind != "cohesionless") == cohesive]
+        for sample, g in sel.groupby("sample"):
+            g = g[g.branch.isin(["load", "unload"])]
+            p = g.p_star if cohesive else g.p_over_kn
+            load = g.branch == "load"
+            line, = ax.plot(p[load], g.phi[load], "o-", ms=4, label=sample)
+            if (~load).any():
+                ax.plot(p[~load], g.phi[~load], "o--", ms=4, mfc="none", color=line.get_color())
+        ax.set_xscale("log")
+        ax.set_xlabel("P* = a P / F0" if cohesive else "P / K_N")
+        ax.set_ylabel("solid fraction Phi")
+        ax.set_title("cohesive samples" if cohesive else "cohesionless samples")
+        if len(sel):
+            ax.legend(fontsize=7)
+        else:
+            ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
+    fig.tight_layout()
+    path = out / "phi_vs_pressure.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def build(results: Path, out: Path) -> Path:
+    out.mkdir(parents=True, exist_ok=True)
+    df = load_samples(results)
+    parts = ["# Cohesive powders under isotropic loads: report", "",
+             "Reproduction of Gilabert, Roux & Castellanos, Phys. Rev. E 78, 031305 (2008). Generated by `make report` "
+             "from the runs under `results/`. Pressures: P* = a P / F0 (cohesive), P / K_N (cohesionless); stresses compression positive. "
+             "Values the runs have not produced yet show as *missing*.", ""]
+    if df.empty:
+        parts += ["No run under results/ yet.", ""]
+    else:
+        parts += ["## Samples and provenance", "", provenance(df), "",
+                  "## Table II: solid fraction at the lowest pressure", "",
+                  "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
+                  "standard deviation; deviation in units of the combined error bars.", "", table_ii(df), "",
+                  "## Consolidation", "", phi_max(df), "", f"![Phi against pressure]({figure_phi(df, out)})", "",
+                  "## Stages of each sample", ""]
+        for (study, sample), g in df.groupby(["study", "sample"], sort=True):
+            parts += [f"### {study} / {sample}", "", stage_table(g), ""]
+    path = out / "report.md"
+    path.write_text("\n".join(parts) + "\n")
+    return path
+
+
+if __name__ == "__main__":
+    root = Path(sys.argv[1]) if len(sys.argv) > 1 else HERE.parent / "results"
+    out = Path(sys.argv[2]) if len(sys.argv) > 2 else root / "report"
+    print(f"report: {build(root, out)}")

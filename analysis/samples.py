@@ -1,0 +1,42 @@
+"""The runs under results/: one folder per table row (yade-scripts/study.py writes them).
+
+Each sample folder holds parameters.json, summary.csv (one row per finished stage)
+and states/<stage>.npz.  `load_samples` gathers them into one pandas table, with
+the parameters that tell the paper's cases apart (kind, RR or not).
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pandas as pd
+
+
+def case_of(params: dict) -> dict:
+    law, prep = params["law"], params["preparation"]
+    rr = law["mur_over_a"] > 0 and law["kr_over_kn_a2"] > 0
+    return dict(kind=prep["kind"], rr=rr, mur_over_a=law["mur_over_a"], n=prep["n"], seed=prep["seed"],
+                program=params["loading"]["program"], v0_over_vstar=prep["v0_over_vstar"])
+
+
+def load_samples(root) -> pd.DataFrame:
+    """Every stage row of every sample under root (results/<study>/<sample>/summary.csv)."""
+    frames = []
+    for summary in sorted(Path(root).glob("*/*/summary.csv")):
+        folder = summary.parent
+        params = json.loads((folder / "parameters.json").read_text())
+        df = pd.read_csv(summary)
+        for k, v in case_of(params).items():
+            df[k] = v
+        df["study"], df["sample"] = folder.parent.name, folder.name
+        df["folder"] = str(folder)
+        frames.append(df)
+    if not frames:
+        return pd.DataFrame()
+    return pd.concat(frames, ignore_index=True)
+
+
+def expected_stages(folder) -> int | None:
+    """Number of planned stages of the sample's program (stages.json), or None."""
+    p = Path(folder) / "stages.json"
+    return len(json.loads(p.read_text())) if p.is_file() else None

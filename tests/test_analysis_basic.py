@@ -1,0 +1,67 @@
+"""Coordination split, rattlers and the report on hand-built inputs whose answers are known."""
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import coordination
+import report
+from state import State
+
+
+def chain_state(fn, contact=None):
+    """A ring of len(fn) disks, pair k joining disks k and k+1 (mod n), normal forces fn."""
+    n = len(fn)
+    ids = np.array([[k, (k + 1) % n] for k in range(n)])
+    fn = np.asarray(fn, dtype=float)
+    arrays = dict(radius=np.full(n, 0.5), ids=ids, fn_elastic=np.where(fn > 0, fn, 0.0) + 1.0, fn_adhesive=np.full(n, -1.0) + np.where(fn < 0, fn, 0.0),
+                  fn_viscous=np.zeros(n), contact=np.ones(n, bool) if contact is None else np.asarray(contact))
+    return State(arrays, {})
+
+
+def test_coordination_splits_by_the_sign_of_the_total_normal_force():
+    s = chain_state([0.5, -0.2, 1e-7, 2.0], contact=[True, False, True, True])
+    z = coordination.split(s, f1=1.0)
+    assert z == dict(z=2.0, z_plus=1.0, z_minus=0.5, z_zero=0.5, n_distant=1)
+
+
+def test_rattlers_are_removed_recursively():
+    # a triangle 0-1-2 (the backbone) with a dangling chain 2-3-4 and a disk 5 with one contact on 4
+    ids = np.array([[0, 1], [1, 2], [2, 0], [2, 3], [3, 4], [4, 5]])
+    r = coordination.rattlers(ids, np.ones(len(ids), bool), 6)
+    assert list(np.flatnonzero(r)) == [3, 4, 5]  # 5 first, then 4, then 3
+    # a contact that carries no force does not count
+    carrying = np.array([True, True, False, True, True, True])
+    assert coordination.rattlers(ids, carrying, 6).all()
+
+
+def test_backbone_coordination_is_z_over_one_minus_x0():
+    s = chain_state([1.0] * 6)  # a ring: everyone has two carrying contacts, no rattler
+    b = coordination.backbone(s, f1=1.0)
+    assert b == dict(x0=0.0, z_star=2.0)
+
+
+def test_deviation_uses_combined_error_bars_or_says_there_is_none():
+    assert report.deviation(0.53, 0.006, 0.524, 0.008) == "+0.6 sigma"
+    assert report.deviation(0.53, None, 0.524, 0.008) == "+0.006 (no combined error bar)"
+    assert report.deviation(float("nan"), None, 0.524, 0.008) == "missing"
+
+
+def test_the_report_shows_missing_runs_as_missing(tmp_path):
+    sample = tmp_path / "series" / "t2RR"
+    (sample / "states").mkdir(parents=True)
+    params = dict(description="t2RR", law=dict(mur_over_a=0.005, kr_over_kn_a2=1e-4), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
+                  loading=dict(program="consolidation"))
+    (sample / "parameters.json").write_text(json.dumps(params))
+    (sample / "stages.json").write_text(json.dumps([{"stage": s} for s in ("prep-aggregated", "prep-p0", "00-load-p0.01", "01-load-p0.01334")]))
+    row = dict(stage="00-load-p0.01", parent="prep-p0", branch="load", pressure=0.01, p_star=0.01, p_over_kn=1e-7, f0=1.0, phi=0.53, z=3.02,
+               z_contacts=3.0, n_distant=10, res_force=5e-6, res_moment=1e-7, res_stress=1e-7, res_kinetic=1e-9, f1=1.0, equilibrated=True,
+               steps=1000, sim_time=10.0, wall_time_s=5.0, iter=1000, cell_l1=40.0, cell_l2=40.0, git="abc", yade="2025.2.0", threads=1)
+    pd.DataFrame([row]).to_csv(sample / "summary.csv", index=False)
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    assert "| type 2 (P* = 0.01) | yes | 1 | 0.530 (one sample) | 0.524 +- 0.008 | +0.006 (no combined error bar) | 3.02 | 3.0 |" in text
+    assert "| type 1 (P* = 0.01) | no | 0 | missing | 0.723 +- 0.001 | missing |" in text
+    assert "| 1 / 4 |" in text  # one stage done of four planned
+    assert "missing (no finished cycle yet)" in text
+    assert (tmp_path / "report" / "phi_vs_pressure.png").is_file()
