@@ -240,7 +240,7 @@ class Study:
                    p_star=pressure / f0 if f0 > 0 else math.nan, p_over_kn=pressure / O.materials[0].kn, f0=f0,
                    phi=measure.solid_fraction(), **measure.coordination(),
                    steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
-                   git=git_revision(), yade=yade_version(), threads=O.numThreads)
+                   git=git_revision(), yade=yade_version(), threads=int(O.numThreads))
         if res is None:
             row.update(res_force=math.nan, res_moment=math.nan, res_stress=math.nan, res_kinetic=math.nan, f1=math.nan, equilibrated="")
         else:
