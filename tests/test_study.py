@@ -111,3 +111,22 @@ def test_a_bad_row_is_refused_before_anything_runs(tmp_path):
     assert result.returncode != 0
     assert "bad.table:3, column 'mur_over_a': mur_over_a must be in [0, 1]" in result.stderr + result.stdout
     assert not (tmp_path / "out").exists()  # the good row did not start either
+
+
+def test_moist_tamping_removes_adhesion_and_unloads_without_cohesion(tmp_path):
+    """Section III E at toy size: F0 set to zero under P* = 1, then unloaded one step, to P / K_N = 7.5e-6."""
+    import csv
+
+    p_end = 1e-5 / 10 ** (1 / 8)
+    row = Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3, first_pressure=1.0),
+              Loading(program="moist_tamping", p_max=1.0, tamped_pressure=p_end), "tamp")
+    Study(row, tmp_path, log=lambda *a: None).run()
+    rows = list(csv.DictReader(open(tmp_path / "summary.csv")))
+    assert [r["stage"] for r in rows] == ["00-load-p1", "01-tamp-f0off", "02-tamp-p7.499e-06"]
+    assert all(r["equilibrated"] == "True" for r in rows)
+    off, last = rows[1], rows[2]
+    assert float(off["f0"]) == 0 and float(off["f1"]) == pytest.approx(1.0, rel=1e-9)  # F1 = P a without adhesion
+    assert float(last["p_over_kn"]) == pytest.approx(p_end, rel=1e-9)
+    assert int(off["n_distant"]) == 0  # no attraction at a distance without adhesion
+    assert float(off["phi"]) >= float(rows[0]["phi"]) - 1e-3
+    assert all(i.phys.f0 == 0 for i in O.interactions if i.isReal) and O.materials[0].f0 == 0

@@ -168,6 +168,7 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
     last = {"quenched": False}
 
     def check():
+        measure.remove_drift()
         r = measure.current_residuals(p, f0)
         last["r"] = r
         if not last["quenched"] and (quenchable(r.ratios(tol)) or O.iter >= quench_step):

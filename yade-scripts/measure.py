@@ -38,6 +38,23 @@ def kinetic_energy_per_grain() -> float:
     return e / len(bs)
 
 
+def remove_drift() -> None:
+    """Subtract the mass-weighted mean of v - L x from every velocity: a Galilean boost.
+
+    Nothing damps a uniform drift of a periodic packing (forces depend on relative
+    motion only), and YADE adds dL x to the velocities whenever the cell's velocity
+    gradient L changes, which gives the packing momentum when its centre of mass is
+    not at the origin; the drift alone would break the kinetic-energy criterion.
+    """
+    grad = O.cell.velGrad
+    bs = disks()
+    m = sum(b.state.mass for b in bs)
+    drift = sum(((b.state.vel - grad * b.state.pos) * b.state.mass for b in bs), type(grad * bs[0].state.pos)()) / m
+    drift[2] = 0.0
+    for b in bs:
+        b.state.vel = b.state.vel - drift
+
+
 def current_residuals(pressure: float, f0: float) -> Residuals:
     """The four equilibrium residuals of section II D 1 at the 2D pressure `pressure`."""
     bs = disks()
