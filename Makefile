@@ -7,6 +7,7 @@
 #                    every row of a parameter table with yade-batch (one thread per job,
 #                    as many jobs as cores), into results/<table name>/<description>/;
 #                    the table is checked first, and rerunning resumes each row
+#   make report      results/report/report.md (+ PNGs) from whatever runs results/ holds
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
 # the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
@@ -21,7 +22,10 @@ STUDY        := results/$(basename $(notdir $(TABLE)))
 STAMP        := .yade/deps.stamp
 PLUGIN_SRC   := $(wildcard custom-law-cpp/*.hpp custom-law-cpp/*.cpp) custom-law-cpp/build-yade.sh custom-law-cpp/fetch-yade-source.sh
 
-.PHONY: deps yade which-yade test study clean-build
+SUMMARIES    := $(wildcard results/*/*/summary.csv)
+ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
+
+.PHONY: deps yade which-yade test study report clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -43,6 +47,10 @@ study: $(YADE)
 	$(PYTHON) yade-scripts/table.py $(TABLE)
 	@mkdir -p $(STUDY)
 	$(YADE_BATCH) --job-threads=1 --log '$(STUDY)/@.log' $(TABLE) yade-scripts/run_sample.py
+
+report: results/report/report.md
+results/report/report.md: $(SUMMARIES) $(ANALYSIS)
+	$(PYTHON) analysis/report.py results results/report
 
 clean-build:
 	rm -rf .yade

@@ -124,7 +124,7 @@ def test_the_strain_rate_never_exceeds_the_inertia_parameter_limit():
     compression.set_pressure(1.0, lo)  # P* = 1: the cell (as heavy as the disks) reaches the limit within 1.5 T0
     rates = []
     for _ in range(500):
-        O.run(50, True)
+        td.steps(50)
         rates.append(max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1])))
     assert max(rates) == pytest.approx(0.05, rel=1e-9)  # eps_dot_max T0 = I_a, reached, never passed
     assert O.cell.velGrad[2, 2] == 0 and O.cell.hSize[2, 2] == scene.OUT_OF_PLANE
