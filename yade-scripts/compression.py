@@ -107,6 +107,13 @@ def fix_cell() -> None:
     O.cell.velGrad = ((0, 0, 0), (0, 0, 0), (0, 0, 0))
 
 
+def advance(steps: int) -> None:
+    """`steps` time steps in this thread: O.run(n, True) costs about 40 ms per call
+    (the hand-over to YADE's worker thread), more than a small scene's thousand steps."""
+    for _ in range(steps):
+        O.step()
+
+
 def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True):
     """O.run in chunks of interval_steps until check() is true; then, or at max_steps when not strict, return.
 
@@ -114,7 +121,7 @@ def run_checking(check, interval_steps: int, max_steps: int, what: str, progress
     """
     start = O.iter
     while True:
-        O.run(interval_steps, True)
+        advance(interval_steps)
         done, result = check()
         if done:
             return result
