@@ -24,6 +24,8 @@ import pandas as pd  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+import network  # noqa: E402
+import state as state_file  # noqa: E402
 from samples import expected_stages, load_samples  # noqa: E402
 
 KIND_LABEL = {"type1": "type 1", "type2": "type 2", "cohesionless": "cohesionless"}
@@ -148,6 +150,24 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
     return path.name
 
 
+def network_pictures(df: pd.DataFrame, out: Path) -> list[str]:
+    """Force networks (Figs. 2-4) of each sample at its lowest pressure and at its last finished stage."""
+    lines = []
+    for (study, sample), g in df.groupby(["study", "sample"], sort=True):
+        picks = [r for _, r in g[g.stage.str.startswith("00-load")].iterrows()] + [g.iloc[-1]]
+        for r in {r.stage: r for r in picks}.values():
+            path = Path(r.folder) / "states" / f"{r.stage}.npz"
+            if not path.is_file():
+                lines.append(f"- {sample} / {r.stage}: state file missing")
+                continue
+            f1 = max(r.f0, r.pressure)
+            name = f"network_{sample}_{r.stage}.png"
+            p = r.p_over_kn if r.f0 == 0 else r.p_star
+            network.draw(state_file.load(path), f1, out / name, f"{sample}, {r.stage}: {'P/K_N' if r.f0 == 0 else 'P*'} = {p:.4g}, Phi = {r.phi:.3f}")
+            lines.append(f"![{sample} {r.stage}]({name})")
+    return lines
+
+
 def build(results: Path, out: Path) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     df = load_samples(results)
@@ -163,6 +183,7 @@ def build(results: Path, out: Path) -> Path:
                   "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
                   "standard deviation; deviation in units of the combined error bars.", "", table_ii(df), "",
                   "## Consolidation", "", phi_max(df), "", f"![Phi against pressure]({figure_phi(df, out)})", "",
+                  "## Force networks (as Figs. 2-4)", "", *network_pictures(df, out), "",
                   "## Stages of each sample", ""]
         for (study, sample), g in df.groupby(["study", "sample"], sort=True):
             parts += [f"### {study} / {sample}", "", stage_table(g), ""]

@@ -1,0 +1,68 @@
+"""The consolidation curve in regimes II and III (section III D, Eqs. 9-11, Table III).
+
+Eq. 9:   1/Phi = 1/Phi0 - lambda ln(P*/P0*)
+Eq. 11:  1/Phi = 1/Phi0 - lambda ln{ (P*/P0*) [1 - exp(-(P1*/P*)^alpha)]^(1/alpha) },
+         the exponent 1/alpha applying to the bracket only; it crosses over from
+         Eq. 9 (P* << P1*) to Eq. 10, 1/Phi = 1/Phi_max + A / P*^alpha (P* >> P1*), with
+         A = lambda P1*^alpha / (2 alpha) and 1/Phi_max = 1/Phi0 - lambda ln(P1*/P0*).
+The paper's text misprints both (A = lambda/(2 alpha), ln(P1*/P0*) = 1/Phi0 - 1/Phi_max);
+Table III follows the forms above (no RR: 1/0.469 - 0.349 ln(0.271/0.0237) gives
+Phi_max = 0.7802, the table 0.7808).  P0* and Phi0 enter only through
+c = 1/Phi0 + lambda ln P0*, so the fit takes P0* as given and returns Phi0 and Phi_max.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import curve_fit
+
+
+def eq9(p, phi0, lam, p0):
+    """1/Phi of Eq. 9."""
+    return 1.0 / phi0 - lam * np.log(np.asarray(p) / p0)
+
+
+def eq11(p, phi0, lam, alpha, p1, p0):
+    """1/Phi of Eq. 11."""
+    p = np.asarray(p, dtype=float)
+    return 1.0 / phi0 - lam * (np.log(p / p0) + np.log(-np.expm1(-((p1 / p) ** alpha))) / alpha)
+
+
+def phi_max(phi0, lam, p1, p0):
+    """Phi_max = 1 / (1/Phi0 - lambda ln(P1*/P0*))."""
+    return 1.0 / (1.0 / phi0 - lam * np.log(p1 / p0))
+
+
+def amplitude(lam, alpha, p1):
+    """A of Eq. 10 as Eq. 11 gives it: lambda P1*^alpha / (2 alpha)."""
+    return lam * p1**alpha / (2 * alpha)
+
+
+@dataclass(frozen=True)
+class Eq11Fit:
+    p0: float
+    phi0: float
+    lam: float
+    alpha: float
+    p1: float
+    phi_max: float
+    errors: dict  # one standard error of lam, alpha, p1, phi0 from the fit's covariance
+
+
+def fit_eq11(p, phi, p0: float, guess=(0.3, 1.0, 0.5)) -> Eq11Fit:
+    """Least squares on 1/Phi of Eq. 11 over the given points (loading branch, P* >= P0*)."""
+    p, y = np.asarray(p, dtype=float), 1.0 / np.asarray(phi, dtype=float)
+    lam0, alpha0, p10 = guess
+    c0 = y[0] + lam0 * np.log(p[0])
+
+    def model(q, c, lam, alpha, log_p1):
+        return c - lam * (np.log(q) + np.log(-np.expm1(-((np.exp(log_p1) / q) ** alpha))) / alpha)
+
+    popt, pcov = curve_fit(model, p, y, p0=(c0, lam0, alpha0, np.log(p10)), maxfev=20000)
+    c, lam, alpha, log_p1 = popt
+    err = np.sqrt(np.diag(pcov))
+    phi0 = 1.0 / (c - lam * np.log(p0))
+    p1 = float(np.exp(log_p1))
+    return Eq11Fit(p0, float(phi0), float(lam), float(alpha), p1, float(phi_max(phi0, lam, p1, p0)),
+                   dict(lam=float(err[1]), alpha=float(err[2]), p1=float(p1 * err[3]), c=float(err[0])))

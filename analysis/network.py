@@ -1,0 +1,53 @@
+"""Force network pictures, drawn as the paper's Figs. 2-4, 20 and 25.
+
+A segment joins the centres of two interacting disks, its width proportional to
+|N| (N the total normal force); red compressive (N > eps F1), green tensile
+(N < -eps F1, distant attractions included), blue for |N| <= eps F1.  Across the
+periodic boundaries each segment is drawn at both ends (from each disk to the
+other's image), clipped to the cell.
+"""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+
+def segments(state):
+    """(2M, 2, 2) segments: each interaction from disk 1 to disk 2's image, and from disk 2 back to disk 1's image."""
+    x1 = state.pos[state.ids[:, 0]]
+    x2 = state.pos[state.ids[:, 1]]
+    a = np.stack([x1, x1 + state.branch], axis=1)
+    b = np.stack([x2 - state.branch, x2], axis=1)
+    return np.concatenate([a, b]), np.concatenate([state.fn, state.fn])
+
+
+def colours(fn, f1, eps=1e-5):
+    c = np.empty((len(fn), 3))
+    c[:] = (0.1, 0.2, 0.9)
+    c[fn > eps * f1] = (0.85, 0.05, 0.05)
+    c[fn < -eps * f1] = (0.0, 0.6, 0.0)
+    return c
+
+
+def draw(state, f1: float, path, title: str = "", max_width: float = 3.0) -> None:
+    segs, fn = segments(state)
+    width = max_width * np.abs(fn) / max(np.abs(fn).max(), 1e-300)
+    width = np.maximum(width, 0.3)
+    fig, ax = plt.subplots(figsize=(6.5, 6.5 * state.cell[1] / state.cell[0]))
+    disks = PatchCollection([Circle(p, r) for p, r in zip(state.pos, state.radius)], facecolor="0.92", edgecolor="0.75", linewidth=0.2)
+    ax.add_collection(disks)
+    ax.add_collection(LineCollection(segs, linewidths=width, colors=colours(fn, f1)))
+    ax.set_xlim(0, state.cell[0])
+    ax.set_ylim(0, state.cell[1])
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(title + "\nred: compressive, green: tensile, blue: |N| < 1e-5 F1; width ~ |N|", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

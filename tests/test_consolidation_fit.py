@@ -1,0 +1,35 @@
+"""Eqs. 9-11 of the paper: the crossover, Table III's consistency, and a fit that recovers its parameters."""
+import numpy as np
+import pytest
+
+import consolidation as cons
+
+#: Table III, mu_R / a = 0.005 (P1* from its caption)
+RR = dict(phi0=0.515, lam=0.194, alpha=1.08, p1=0.900, p0=0.0316)
+
+
+def test_eq11_joins_eq9_at_low_pressure_and_eq10_at_high_pressure():
+    p = 1e-3
+    assert cons.eq11(p, **RR) == pytest.approx(cons.eq9(p, RR["phi0"], RR["lam"], RR["p0"]), abs=1e-12)
+    high = 1e4
+    phimax = cons.phi_max(RR["phi0"], RR["lam"], RR["p1"], RR["p0"])
+    a = cons.amplitude(RR["lam"], RR["alpha"], RR["p1"])
+    assert cons.eq11(high, **RR) == pytest.approx(1 / phimax + a / high ** RR["alpha"], rel=1e-9)
+
+
+def test_table_iii_phi_max_follows_from_the_other_parameters():
+    # the corrected relation: 1/Phi_max = 1/Phi0 - lambda ln(P1*/P0*)
+    assert cons.phi_max(0.469, 0.349, 0.271, 0.0237) == pytest.approx(0.7808, abs=0.001)
+    assert cons.phi_max(0.515, 0.194, 0.900, 0.0316) == pytest.approx(0.7745, abs=0.001)
+    assert cons.phi_max(0.382, 0.25, 2.6, 0.0178) == pytest.approx(0.724, abs=0.006)  # 0.729: P1* = 2.6 +- 0.4 is rounded
+
+
+def test_a_fit_to_noisy_synthetic_data_recovers_the_parameters():
+    rng = np.random.default_rng(7)
+    p = 0.0316 * 10 ** (np.arange(0, 23) / 8)  # the paper's ladder from P0* to 13.33
+    phi = 1 / cons.eq11(p, **RR) + rng.normal(0, 5e-4, p.size)
+    fit = cons.fit_eq11(p, phi, p0=RR["p0"])
+    assert fit.lam == pytest.approx(RR["lam"], abs=3 * fit.errors["lam"] + 1e-3)
+    assert fit.alpha == pytest.approx(RR["alpha"], abs=3 * fit.errors["alpha"] + 0.02)
+    assert fit.phi0 == pytest.approx(RR["phi0"], abs=0.005)
+    assert fit.phi_max == pytest.approx(0.7745, abs=0.003)
