@@ -242,7 +242,7 @@ class Loading:
     cell_damping: float = 0.25
     e_t: float = 0.1
     e_r: float = 0.1
-    quench_time: float = 200.0
+    quench_time: float = 1000.0
     tol_force: float = 1e-5
     tol_moment: float = 1e-5
     tol_stress: float = 1e-5
