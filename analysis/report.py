@@ -97,15 +97,22 @@ def phi_max(df: pd.DataFrame) -> str:
             f"paper {ref:.3f} +- {ref_pm:.3f}; deviation {deviation(m, s, ref, ref_pm)}.")
 
 
+def check_share(g: pd.DataFrame) -> str:
+    if "check_wall_s" not in g or g.check_wall_s.isna().all():
+        return "not recorded"
+    ok = g.check_wall_s.notna()
+    return f"{100 * g.check_wall_s[ok].sum() / max(g.wall_time_s[ok].sum(), 1e-9):.1f}"
+
+
 def provenance(df: pd.DataFrame) -> str:
-    lines = ["| study | sample | kind | RR mu_R/a | N | seed | program | stages done / planned | steps | simulated time [T0] | wall time [h] | git | YADE | threads |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| study | sample | kind | RR mu_R/a | N | seed | program | stages done / planned | steps | simulated time [T0] | wall time [h] | equilibrium checks [% of wall] | git | YADE | threads |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for (study, sample), g in df.groupby(["study", "sample"], sort=True):
         planned = expected_stages(g.folder.iloc[0])
         gits = ", ".join(sorted(set(g.git.astype(str))))
         lines.append(f"| {study} | {sample} | {KIND_LABEL[g.kind.iloc[0]]} | {g.mur_over_a.iloc[0]:g} | {g.n.iloc[0]} | {g.seed.iloc[0]} | "
                      f"{g.program.iloc[0]} | {len(g)} / {planned if planned else '?'} | {int(g.steps.sum())} | {g.sim_time.sum():.0f} | "
-                     f"{g.wall_time_s.sum() / 3600:.2f} | {gits} | {', '.join(sorted(set(g.yade.astype(str))))} | "
+                     f"{g.wall_time_s.sum() / 3600:.2f} | {check_share(g)} | {gits} | {', '.join(sorted(set(g.yade.astype(str))))} | "
                      f"{', '.join(sorted(set(g.threads.astype(str))))} |")
     return "\n".join(lines)
 

@@ -114,15 +114,21 @@ def advance(steps: int) -> None:
         O.step()
 
 
+#: wall time spent in the checks of run_checking since the last reset [s] (the study reports it per stage)
+check_time = {"s": 0.0}
+
+
 def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True):
-    """O.run in chunks of interval_steps until check() is true; then, or at max_steps when not strict, return.
+    """Run in chunks of interval_steps until check() is true; then, or at max_steps when not strict, return.
 
     check() returns (done, result); result is returned.  Strict: NotEquilibrated at max_steps.
     """
     start = O.iter
     while True:
         advance(interval_steps)
+        t = time.time()
         done, result = check()
+        check_time["s"] += time.time() - t
         if done:
             return result
         if progress:

@@ -43,7 +43,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SUMMARY_COLUMNS = (
     "stage", "parent", "branch", "pressure", "p_star", "p_over_kn", "f0", "phi", "z", "z_contacts", "n_distant",
     "res_force", "res_moment", "res_stress", "res_kinetic", "f1", "equilibrated",
-    "steps", "sim_time", "wall_time_s", "iter", "cell_l1", "cell_l2", "git", "yade", "threads",
+    "steps", "sim_time", "wall_time_s", "check_wall_s", "iter", "cell_l1", "cell_l2", "git", "yade", "threads",
 )
 
 
@@ -216,6 +216,7 @@ class Study:
         if stage.parent is not None:
             O.load(str(self.checkpoint(stage.parent)))
         iter0, time0, wall0 = O.iter, O.time, time.time()
+        compression.check_time["s"] = 0.0
         try:
             res = stage.action()
         except compression.NotEquilibrated as e:
@@ -239,7 +240,7 @@ class Study:
         row = dict(stage=stage.name, parent=stage.parent or "", branch=stage.branch, pressure=pressure,
                    p_star=pressure / f0 if f0 > 0 else math.nan, p_over_kn=pressure / O.materials[0].kn, f0=f0,
                    phi=measure.solid_fraction(), **measure.coordination(),
-                   steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
+                   steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), check_wall_s=round(compression.check_time["s"], 2), iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
                    git=git_revision(), yade=yade_version(), threads=int(O.numThreads))
         if res is None:
             row.update(res_force=math.nan, res_moment=math.nan, res_stress=math.nan, res_kinetic=math.nan, f1=math.nan, equilibrated="")
@@ -249,9 +250,21 @@ class Study:
         return row
 
     def _append(self, row: dict) -> None:
-        new = not self.summary.is_file()
-        with open(self.summary, "a", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=SUMMARY_COLUMNS)
-            if new:
-                w.writeheader()
-            w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
+        """Append a row; a file written with other columns (an older version) is rewritten with the union."""
+        row = {k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()}
+        old, columns = [], list(SUMMARY_COLUMNS)
+        if self.summary.is_file():
+            with open(self.summary, newline="") as f:
+                reader = csv.DictReader(f)
+                old = list(reader)
+                columns += [c for c in (reader.fieldnames or []) if c not in columns]
+            if reader.fieldnames == columns:
+                with open(self.summary, "a", newline="") as f:
+                    csv.DictWriter(f, fieldnames=columns).writerow(row)
+                return
+        tmp = self.summary.with_suffix(".part")
+        with open(tmp, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=columns, restval="")
+            w.writeheader()
+            w.writerows(old + [row])
+        os.replace(tmp, self.summary)
