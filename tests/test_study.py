@@ -130,3 +130,20 @@ def test_moist_tamping_removes_adhesion_and_unloads_without_cohesion(tmp_path):
     assert int(off["n_distant"]) == 0  # no attraction at a distance without adhesion
     assert float(off["phi"]) >= float(rows[0]["phi"]) - 1e-3
     assert all(i.phys.f0 == 0 for i in O.interactions if i.isReal) and O.materials[0].f0 == 0
+
+
+def test_equilibrated_states_satisfy_the_virial_and_eq13(reference):
+    """Eq. 2: the pressure computed from the saved contact forces is the imposed one; Eq. 13 within 15%."""
+    import forces
+    from state import load
+    from coordination import split
+
+    out, names = reference
+    for name in names:
+        s = load(out / "states" / f"{name}.npz")
+        row = s.meta["stage"]
+        p = row["pressure"]
+        assert forces.virial_pressure(s) == pytest.approx(p, abs=2e-5 * row["f1"])
+        phi = np.pi * (s.radius**2).sum() / (s.cell[0] * s.cell[1])
+        predicted = forces.eq13_mean_force(p, split(s, row["f1"])["z"], phi, 2 * s.radius)
+        assert forces.mean_normal_force(s) == pytest.approx(predicted, rel=0.15)

@@ -1,0 +1,33 @@
+"""Normal force statistics of equilibrated states (section V A, Eqs. 2 and 13, Figs. 18-19).
+
+Forces in units of F0, compression positive; N = F_N^e + F_N^a + F_N^v.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def virial_pressure(state) -> float:
+    """P = (1 / 2A) sum_ij F_ij . r_ij (Eq. 2, trace / 2), with r_ij the branch vector, A = L1 L2.
+
+    Tangential forces are normal to the branch vector of a disk pair and drop out.
+    """
+    f = state.pair_forces()
+    return float((f * state.branch).sum() / (2.0 * state.cell[0] * state.cell[1]))
+
+
+def eq13_mean_force(pressure: float, z: float, phi: float, diameters) -> float:
+    """<F_N> = pi <d^2> P / (z Phi <d>) (Eq. 13); 7 pi a P / (9 z Phi) for diameters uniform in [a/2, a]."""
+    d = np.asarray(diameters, dtype=float)
+    return float(np.pi * (d**2).mean() * pressure / (z * phi * d.mean()))
+
+
+def mean_normal_force(state) -> float:
+    """<N> over all interactions (contacts and distant attractions)."""
+    return float(state.fn.mean())
+
+
+def pdf(values, bins):
+    """Probability density of `values` on `bins` (edges): (centres, density)."""
+    h, edges = np.histogram(values, bins=bins, density=True)
+    return 0.5 * (edges[1:] + edges[:-1]), h
