@@ -24,6 +24,9 @@ import pandas as pd  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+import consolidation  # noqa: E402
+import coordination  # noqa: E402
+import forces  # noqa: E402
 import network  # noqa: E402
 import state as state_file  # noqa: E402
 from samples import expected_stages, load_samples  # noqa: E402
@@ -175,6 +178,99 @@ def network_pictures(df: pd.DataFrame, out: Path) -> list[str]:
     return lines
 
 
+def states_of(g: pd.DataFrame):
+    """(summary row, State) of every stage of a sample whose state file exists, load and unload branches."""
+    for _, r in g[g.branch.isin(["load", "unload"])].iterrows():
+        path = Path(r.folder) / "states" / f"{r.stage}.npz"
+        if path.is_file():
+            yield r, state_file.load(path)
+
+
+def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
+    """z, z+, z-, z0 against P* for the cohesive samples (Fig. 17)."""
+    sel = df[df.kind != "cohesionless"]
+    if sel.empty:
+        return None
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for sample, g in sel.groupby("sample"):
+        rows = [(r.p_star, r.branch, coordination.split(s, max(r.f0, r.pressure))) for r, s in states_of(g)]
+        if not rows:
+            continue
+        for key, marker in (("z", "o"), ("z_plus", "^"), ("z_minus", "v"), ("z_zero", "s")):
+            for branch, fill in (("load", None), ("unload", "none")):
+                pts = [(p, c[key]) for p, b, c in rows if b == branch]
+                if pts:
+                    ax.plot(*zip(*pts), marker + ("-" if branch == "load" else "--"), ms=4, mfc=fill,
+                            label=f"{sample} {key}" if branch == "load" else None)
+    ax.set_xscale("log")
+    ax.set_xlabel("P*")
+    ax.set_ylabel("coordination per disk")
+    ax.set_title("z, z+ (compressive), z- (tensile), z0 (|N| < 1e-5 F1); open: unloading", fontsize=9)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=6, ncol=2)
+    fig.tight_layout()
+    path = out / "coordination.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
+    """P(N) in units of F0 at the pressures of Fig. 18 (whichever exist), cohesive samples without RR first."""
+    sel = df[(df.kind != "cohesionless") & (df.branch == "load")]
+    if sel.empty:
+        return None
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    bins = np.linspace(-1.2, 6, 73)
+    drawn = 0
+    for target in (0.01, 0.178, 1.0, 2.37):
+        rows = sel[(sel.p_star / target - 1).abs() < 2e-3]
+        values = []
+        for _, r in rows.iterrows():
+            path = Path(r.folder) / "states" / f"{r.stage}.npz"
+            if path.is_file():
+                values.append(state_file.load(path).fn)
+        if values:
+            x, h = forces.pdf(np.concatenate(values), bins)
+            ax.semilogy(x, np.where(h > 0, h, np.nan), "-", label=f"P* = {target:g} ({len(values)} state(s))")
+            drawn += 1
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("N / F0")
+    ax.set_ylabel("P(N)")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = out / "force_pdf.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def table_iii(df: pd.DataFrame) -> str:
+    """Eq. 11 fitted to each type 2 sample's loading branch from the paper's P0* on (Table III)."""
+    lines = ["| sample | mu_R/a | points | lambda | alpha | P1* | Phi0 | Phi_max | paper lambda | paper alpha | paper P1* | paper Phi_max |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    loads = df[(df.kind == "type2") & (df.branch == "load")] if len(df) else df
+    for mur in (0.0, 0.005, 0.5):
+        case = f"mu_R/a={mur:g}"
+        p0 = paper("P0*", case)[0]
+        refs = " | ".join(f"{v:.3g}" + (f" +- {e:.2g}" if e else "") for v, e in (paper(q, case) for q in ("lambda", "alpha", "P1*", "Phi_max")))
+        samples = loads[loads.mur_over_a == mur].groupby("sample") if len(loads) else []
+        if not len(samples):
+            lines.append(f"| missing | {mur:g} | 0 | missing | missing | missing | missing | missing | {refs} |")
+        for sample, g in samples:
+            pts = g[g.p_star >= p0 * (1 - 1e-3)]
+            if len(pts) < 8:
+                lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (fewer than 8 loading states above P0* = {p0:g}) | | | | | {refs} |")
+                continue
+            f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
+            e = f.errors
+            lines.append(f"| {sample} | {mur:g} | {len(pts)} | {f.lam:.3f} +- {e['lam']:.3f} | {f.alpha:.2f} +- {e['alpha']:.2f} | "
+                         f"{f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.3f} | {f.phi_max:.4f} | {refs} |")
+    return "\n".join(lines)
+
+
 def build(results: Path, out: Path) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     df = load_samples(results)
@@ -190,7 +286,13 @@ def build(results: Path, out: Path) -> Path:
                   "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
                   "standard deviation; deviation in units of the combined error bars.", "", table_ii(df), "",
                   "## Consolidation", "", phi_max(df), "", f"![Phi against pressure]({figure_phi(df, out)})", "",
-                  "## Force networks (as Figs. 2-4)", "", *network_pictures(df, out), "",
+                  "## Table III: fit of Eq. 11 (regimes II-III)", "",
+                  "Each type 2 sample's loading branch from the paper's P0* on; one standard error from the fit's covariance.", "",
+                  table_iii(df), ""]
+        for title, name in (("Coordination numbers (Fig. 17)", figure_coordination(df, out)),
+                            ("Normal force distributions (Fig. 18)", figure_force_pdf(df, out))):
+            parts += [f"## {title}", "", f"![{title}]({name})" if name else "missing (no state at these pressures yet)", ""]
+        parts += ["## Force networks (as Figs. 2-4)", "", *network_pictures(df, out), "",
                   "## Stages of each sample", ""]
         for (study, sample), g in df.groupby(["study", "sample"], sort=True):
             parts += [f"### {study} / {sample}", "", stage_table(g), ""]
