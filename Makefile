@@ -1,5 +1,7 @@
 # Cohesive powders under isotropic loads (Gilabert, Roux & Castellanos 2008) with YADE.
 #
+#   make run         the main job: set-up, a small default study (yade-scripts/tables/default.table)
+#                    end to end, and its report (results/report/report.md); resumes if interrupted
 #   make test        set-up (Debian packages, YADE + plugin build) and the test suite
 #   make yade        only the set-up; rebuilds what changed in custom-law-cpp/
 #   make which-yade  absolute path of the project's yade (the one with the plugin)
@@ -25,7 +27,7 @@ PLUGIN_SRC   := $(wildcard custom-law-cpp/*.hpp custom-law-cpp/*.cpp) custom-law
 SUMMARIES    := $(wildcard results/*/*/summary.csv)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade test study report clean-build
+.PHONY: deps yade which-yade run test study report clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -47,6 +49,11 @@ study: $(YADE)
 	$(PYTHON) yade-scripts/table.py $(TABLE)
 	@mkdir -p $(STUDY)
 	$(YADE_BATCH) --job-threads=1 --log '$(STUDY)/@.log' $(TABLE) yade-scripts/run_sample.py
+
+run: $(YADE)
+	$(MAKE) study TABLE=yade-scripts/tables/default.table
+	$(MAKE) report
+	@echo "report: $(CURDIR)/results/report/report.md"
 
 report: results/report/report.md
 results/report/report.md: $(SUMMARIES) $(ANALYSIS)
