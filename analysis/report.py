@@ -140,18 +140,24 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
         sel = df[(df.kind != "cohesionless") == cohesive]
         for sample, g in sel.groupby("sample"):
             g = g[g.branch.isin(["load", "unload"])]
+            if g.empty:
+                continue
             p = g.p_star if cohesive else g.p_over_kn
             load = g.branch == "load"
             line, = ax.plot(p[load], g.phi[load], "o-", ms=4, label=sample)
             if (~load).any():
                 ax.plot(p[~load], g.phi[~load], "o--", ms=4, mfc="none", color=line.get_color())
+        cases = (["type 1 noRR P*=0.01", "type 1 RR P*=0.01", "type 2 noRR P*=0.01", "type 2 RR P*=0.01"] if cohesive
+                 else ["cohesionless noRR P/K_N=1e-5", "cohesionless RR P/K_N=1e-5"])
+        refs = [paper("Phi", c) for c in cases]
+        ax.errorbar([0.01 if cohesive else 1e-5] * len(refs), [v for v, _ in refs], yerr=[e or 0 for _, e in refs], fmt="kx", ms=7,
+                    capsize=3, label="paper, Table II")
         ax.set_xscale("log")
         ax.set_xlabel("P* = a P / F0" if cohesive else "P / K_N")
         ax.set_ylabel("solid fraction Phi")
         ax.set_title("cohesive samples" if cohesive else "cohesionless samples")
-        if len(sel):
-            ax.legend(fontsize=7)
-        else:
+        ax.legend(fontsize=7)
+        if sel.empty:
             ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
     fig.tight_layout()
     path = out / "phi_vs_pressure.png"
@@ -221,20 +227,19 @@ def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
     if sel.empty:
         return None
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    bins = np.linspace(-1.2, 6, 73)
-    drawn = 0
+    sets = {}
     for target in (0.01, 0.178, 1.0, 2.37):
         rows = sel[(sel.p_star / target - 1).abs() < 2e-3]
-        values = []
-        for _, r in rows.iterrows():
-            path = Path(r.folder) / "states" / f"{r.stage}.npz"
-            if path.is_file():
-                values.append(state_file.load(path).fn)
+        values = [state_file.load(p).fn for p in (Path(r.folder) / "states" / f"{r.stage}.npz" for _, r in rows.iterrows()) if p.is_file()]
         if values:
-            x, h = forces.pdf(np.concatenate(values), bins)
-            ax.semilogy(x, np.where(h > 0, h, np.nan), "-", label=f"P* = {target:g} ({len(values)} state(s))")
-            drawn += 1
-    if not drawn:
+            sets[target] = values
+    if sets:
+        every = np.concatenate([v for values in sets.values() for v in values])
+        bins = np.linspace(every.min(), every.max(), 61)
+    for target, values in sets.items():
+        x, h = forces.pdf(np.concatenate(values), bins)
+        ax.semilogy(x, np.where(h > 0, h, np.nan), "o-", ms=3, label=f"P* = {target:g} ({len(values)} state(s))")
+    if not sets:
         plt.close(fig)
         return None
     ax.set_xlabel("N / F0")
