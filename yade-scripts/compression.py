@@ -154,9 +154,11 @@ class Progress:
             print(f"  [{self.label}] t = {O.time:.1f} T0, Phi = {measure.solid_fraction():.4f}, {rate:.0f} steps/s {text}", flush=True)
 
 
-def quenchable(ratios: dict) -> bool:
-    """The packing has stopped rearranging: kinetic energy and stress both within 10 tolerances."""
-    return ratios["kinetic"] < 10 and ratios["stress"] < 10
+def quenchable(ratios: dict, strain_rate: float, rate_limit: float) -> bool:
+    """The packing has stopped rearranging: kinetic energy and stress both within 10 tolerances,
+    and the cell nearly at rest (strain rate below 1% of its limit: the stress of a moving
+    cell may pass through the goal)."""
+    return ratios["kinetic"] < 10 and ratios["stress"] < 10 and strain_rate < 0.01 * rate_limit
 
 
 def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | None = None, strict: bool = True) -> Residuals:
@@ -184,7 +186,8 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         measure.remove_drift()
         r = measure.current_residuals(p, f0)
         last["r"] = r
-        if not last["quenched"] and (quenchable(r.ratios(tol)) or O.iter >= quench_step):
+        rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))
+        if not last["quenched"] and (quenchable(r.ratios(tol), rate, loading.i_a / t) or O.iter >= quench_step):
             set_viscosity(loading.e_t, loading.e_r)
             last["quenched"] = True
         return r.equilibrated(tol), r

@@ -211,7 +211,8 @@ class Loading:
                     and equilibrium is not reached (N = 200, type 1 with RR: forces
                     100 times the tolerance after 150 T0).  They are switched on only
                     to end a stage, once the packing has stopped rearranging (kinetic
-                    energy and stress within 10 tolerances) or after
+                    energy and stress within 10 tolerances, cell strain rate below
+                    1% of its limit) or after
                     quench_time: used from the start, they make contacts stickier and
                     the type 1 packing looser (N = 200, RR: Phi 0.620 against 0.657).
                     Both vanish at rest: equilibrium states obey the paper's static law.
