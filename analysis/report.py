@@ -74,11 +74,10 @@ def table_ii(df: pd.DataFrame) -> str:
     for kind, case, pressure in [("cohesionless", "cohesionless {} P/K_N=1e-5", "P/K_N = 1e-5"), ("type1", "type 1 {} P*=0.01", "P* = 0.01"),
                                  ("type2", "type 2 {} P*=0.01", "P* = 0.01")]:
         for rr in (False, True):
-            sel = df[(df.kind == kind) & (df.rr == rr) & (df.mur_over_a <= 0.005) & (df.stage.str.startswith("00-load")) if len(df) else []]
-            sel = sel[sel.v0_over_vstar == 9.5] if len(sel) else sel
-            m, s, n = mean_std(list(sel.phi)) if len(sel) else (None, None, 0)
+            sel = df[(df.kind == kind) & (df.rr == rr) & (df.mur_over_a <= 0.005) & (df.v0_over_vstar == 9.5) & df.stage.str.startswith("00-load")]
+            m, s, n = mean_std(list(sel.phi))
             ref, ref_pm = paper("Phi", case.format("RR" if rr else "noRR"))
-            zm, _, _ = mean_std(list(sel.z)) if len(sel) else (None, None, 0)
+            zm, _, _ = mean_std(list(sel.z))
             zref = "" if kind == "cohesionless" else f"{paper('z', 'cohesive RR P*=0.01' if rr else 'cohesive noRR P*=0.01')[0]:.1f}"
             phi = "missing" if m is None else (f"{m:.3f} +- {s:.3f}" if s is not None else f"{m:.3f} (one sample)")
             lines.append(f"| {KIND_LABEL[kind]} ({pressure}) | {'yes' if rr else 'no'} | {n} | {phi} | {ref:.3f}"
@@ -128,7 +127,7 @@ def stage_table(g: pd.DataFrame) -> str:
         unit = "P/K_N" if r.f0 == 0 else "P*"
         res = " / ".join(f"{r[k] / r.f1:.1e}" if not math.isnan(r[k]) else "-" for k in ("res_force", "res_moment", "res_stress", "res_kinetic"))
         lines.append(f"| {r.stage} | {unit} = {p:.4g} | {r.phi:.4f} | {r.z:.3f} | {r.z_contacts:.3f} | {int(r.n_distant)} | "
-                     f"{r.equilibrated if isinstance(r.equilibrated, str) or not (isinstance(r.equilibrated, float) and math.isnan(r.equilibrated)) else 'n/a'} | "
+                     f"{'n/a' if pd.isna(r.equilibrated) else r.equilibrated} | "
                      f"{res} | {int(r.steps)} | {r.sim_time:.1f} | {r.wall_time_s:.0f} |")
     return "\n".join(lines)
 

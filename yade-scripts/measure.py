@@ -77,7 +77,7 @@ def coordination() -> dict:
     return dict(z=2.0 * (contacts + distant) / n, z_contacts=2.0 * contacts / n, n_distant=distant)
 
 
-def cluster_count(contacts_only: bool = True) -> int:
+def cluster_count() -> int:
     """Number of clusters of disks connected through contacts (periodic images included)."""
     parent = {b.id: b.id for b in disks()}
 
@@ -88,7 +88,7 @@ def cluster_count(contacts_only: bool = True) -> int:
         return k
 
     for i in O.interactions:
-        if i.isReal and (i.phys.isContact or not contacts_only):
+        if i.isReal and i.phys.isContact:
             r1, r2 = root(i.id1), root(i.id2)
             if r1 != r2:
                 parent[r1] = r2

@@ -42,7 +42,7 @@ def fluid_scene(law: ContactLaw, prep: Preparation, loading: Loading) -> np.rand
 
 def maxwellian(v0: float, rng: np.random.Generator) -> None:
     """Velocity components Gaussian, total momentum zero, then scaled so that <|v|^2> = V0^2 exactly."""
-    bodies = [b for b in O.bodies]
+    bodies = measure.disks()
     v = rng.normal(size=(len(bodies), 2))
     m = np.array([b.state.mass for b in bodies])
     v -= (m[:, None] * v).sum(axis=0) / m.sum()

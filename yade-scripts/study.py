@@ -22,7 +22,6 @@ import dataclasses
 import json
 import math
 import os
-import platform
 import subprocess
 import time
 from dataclasses import dataclass
@@ -35,7 +34,7 @@ import compression
 import export
 import measure
 import preparation
-from params import ContactLaw, Loading, Preparation, pressure_ladder
+from params import pressure_ladder
 from table import Row
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -90,7 +89,7 @@ def stages(row: Row) -> list[Stage]:
     else:
         def build_and_compress():
             preparation.fluid_scene(law, prep, loading)
-            return compression.equilibrate(ladder[0] * unit, loading, first)
+            return eq(ladder[0], first)()
         add(first, "load", build_and_compress)
     if loading.program == "preparation":
         return out

@@ -107,13 +107,13 @@ def row_at(path, line: int) -> Row:
 
 def check_table(path) -> list[Row]:
     """Every row of the table, or a TableError on the first bad one (before anything runs)."""
-    rows = [parse_row(cells, f"{path}:{line}") for line, cells in read_rows(path)]
+    numbered = [(line, parse_row(cells, f"{path}:{line}")) for line, cells in read_rows(path)]
     seen = {}
-    for (line, _), row in zip(read_rows(path), rows):
+    for line, row in numbered:
         if row.description in seen:
             raise TableError(f"{path}:{line}: description {row.description!r} already used on line {seen[row.description]}")
         seen[row.description] = line
-    return rows
+    return [row for _, row in numbered]
 
 
 if __name__ == "__main__":
