@@ -69,6 +69,8 @@ def test_reload_branches_leave_the_loading_curve_and_the_last_one_comes_back():
         (dict(e_t=0), r"e_t must be in \(0, 1\]"),
         (dict(unload_from=(-1,)), "unload_from must be"),
         (dict(p_factor=1.0), "p_factor must be > 1"),
+        (dict(history_at=-0.1), "history_at must be >= 0"),
+        (dict(history_interval=0), "history_interval must be > 0"),
     ],
 )
 def test_bad_loading_parameters_are_refused(kw, message):
@@ -84,6 +86,8 @@ def test_bad_loading_parameters_are_refused(kw, message):
         (ContactLaw(), Preparation(), Loading(program="reload"), "needs unload_from"),
         (ContactLaw(), Preparation(), Loading(program="reload", unload_from=(0.5,)), "not on the loading ladder"),
         (ContactLaw(), Preparation(), Loading(unload_from=(0.1,)), "only used by program 'reload'"),
+        (ContactLaw(), Preparation(), Loading(history_at=0.2), "history_at pressure 0.2 is not above the first"),
+        (ContactLaw(), Preparation(), Loading(history_at=0.01), "history_at pressure 0.01 is not above the first"),
     ],
 )
 def test_inconsistent_programs_are_refused(law, prep, loading, message):
@@ -98,3 +102,9 @@ def test_strain_rate_limit_and_cell_mass_follow_eqs_4_5():
     with pytest.raises(ValueError):
         compression.inertial_time(0.0, 0.0)
     assert math.isclose(Loading().i_a, 0.05)
+
+
+def test_the_recorded_stage_is_the_papers_step_from_0_177_to_0_237_with_cohesion_only():
+    assert Loading().history_pressure(Preparation()) == pytest.approx(0.2371, rel=1e-3)
+    assert Loading().history_pressure(Preparation(kind="cohesionless")) is None
+    assert Loading(history_at=0).history_pressure(Preparation()) is None

@@ -147,3 +147,54 @@ def test_equilibrated_states_satisfy_the_virial_and_eq13(reference):
         phi = np.pi * (s.radius**2).sum() / (s.cell[0] * s.cell[1])
         predicted = forces.eq13_mean_force(p, split(s, row["f1"])["z"], phi, 2 * s.radius)
         assert forces.mean_normal_force(s) == pytest.approx(predicted, rel=0.15)
+
+
+def test_the_recorded_stage_keeps_its_contact_list_and_leaves_the_trajectory_alone(reference, tmp_path):
+    """Fig. 28's record: replaying its events gives the contact list of the final state file;
+    records are history_interval apart; recording changes no state (bitwise)."""
+    from state import load
+
+    out, _ = reference
+    loading = Loading(p_max=0.0134, history_at=0.01334)
+    row = Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3), loading, "tiny")
+    study = Study(row, tmp_path, log=lambda *a: None)
+    assert [s.name for s in study.stages] == ["00-load-p0.01", "01-load-p0.01334", "02-unload-p0.01"]
+    study.run(until="01-load-p0.01334")
+    assert_same_states(out, tmp_path, ["00-load-p0.01", "01-load-p0.01334"])
+    with np.load(tmp_path / "states" / "01-load-p0.01334.history.npz") as h:
+        rec, ids, created, n = h["event_record"], h["event_ids"], h["event_created"], h["n_contacts"]
+        steps, t, every = h["iter"], h["t"], int(h["interval_steps"])
+    contacts = set()
+    for k in range(len(n)):
+        for (i, j), c in zip(ids[rec == k], created[rec == k]):
+            if c:
+                assert (i, j) not in contacts
+                contacts.add((i, j))
+            else:
+                contacts.remove((i, j))
+        assert len(contacts) == n[k]
+    final = load(tmp_path / "states" / "01-load-p0.01334.npz")
+    assert contacts == {tuple(p) for p in final.ids[final.contact]}
+    assert np.all(steps[1:-1] % every == 0) and np.all(np.diff(steps) <= every) and len(n) > 3
+    assert every * O.dt == pytest.approx(0.16, rel=0.01)  # T = T0 with adhesion
+    assert np.diff(t[1:-1]) == pytest.approx(every * O.dt, rel=1e-6)
+
+
+def test_a_parameter_added_since_a_run_started_is_accepted_at_its_default_only(reference, tmp_path):
+    import json
+    import shutil
+
+    out, _ = reference
+    folder = tmp_path / "old"
+    shutil.copytree(out, folder)
+    params = json.loads((folder / "parameters.json").read_text())
+    del params["loading"]["history_interval"]  # as written by a version without it
+    (folder / "parameters.json").write_text(json.dumps(params))
+    log = []
+    Study(tiny_row(), folder, log=log.append).run()  # all stages done: nothing runs
+    assert any("loading.history_interval" in line for line in log)
+    assert "history_interval" in json.loads((folder / "parameters.json").read_text())["loading"]
+    (folder / "parameters.json").write_text(json.dumps(params))  # the old file again
+    changed = Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3), Loading(p_max=0.018, history_interval=0.2), "tiny")
+    with pytest.raises(StudyError, match="other parameters"):
+        Study(changed, folder).run()

@@ -22,6 +22,7 @@ import time
 from yade import O
 from yade.wrapper import CohPowderLaw, PeriTriaxController
 
+import history
 import measure
 import scene
 from equilibrium import Residuals, Tolerances
@@ -107,25 +108,34 @@ def fix_cell() -> None:
     O.cell.velGrad = ((0, 0, 0), (0, 0, 0), (0, 0, 0))
 
 
-def advance(steps: int) -> None:
+def advance(steps: int, hook=None) -> None:
     """`steps` time steps in this thread: O.run(n, True) costs about 40 ms per call
-    (the hand-over to YADE's worker thread), more than a small scene's thousand steps."""
+    (the hand-over to YADE's worker thread), more than a small scene's thousand steps.
+    hook: an object with `every` (steps) and a call, made after each step at which
+    O.iter is a multiple of hook.every (history.ContactHistory)."""
+    if hook is None:
+        for _ in range(steps):
+            O.step()
+        return
     for _ in range(steps):
         O.step()
+        if O.iter % hook.every == 0:
+            hook()
 
 
 #: wall time spent in the checks of run_checking since the last reset [s] (the study reports it per stage)
 check_time = {"s": 0.0}
 
 
-def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True):
+def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True, hook=None):
     """Run in chunks of interval_steps until check() is true; then, or at max_steps when not strict, return.
 
     check() returns (done, result); result is returned.  Strict: NotEquilibrated at max_steps.
+    hook: see advance.
     """
     start = O.iter
     while True:
-        advance(interval_steps)
+        advance(interval_steps, hook)
         t = time.time()
         done, result = check()
         check_time["s"] += time.time() - t
@@ -161,7 +171,8 @@ def quenchable(ratios: dict, strain_rate: float, rate_limit: float) -> bool:
     return ratios["kinetic"] < 10 and ratios["stress"] < 10 and strain_rate < 0.01 * rate_limit
 
 
-def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | None = None, strict: bool = True) -> Residuals:
+def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | None = None, strict: bool = True,
+                history_to=None) -> Residuals:
     """Impose p and run until the four criteria of section II D 1 hold (checked every check_interval).
 
     Two phases: the paper's law (normal viscosity only) while the packing rearranges,
@@ -170,6 +181,8 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
 
     max_time (inertial times; default loading.max_stage_time): NotEquilibrated then, or,
     when not strict, the residuals at that time.
+    history_to: a path; the contact list is then recorded every loading.history_interval
+    inertial times and written there at the end (history.ContactHistory, Fig. 28).
     """
     set_viscosity(1.0, 1.0)  # the paper's law while the packing rearranges
     set_pressure(p, loading)
@@ -197,4 +210,10 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         progress("residual/tolerance: " + ", ".join(f"{k} {v:.2g}" for k, v in ratios.items())
                  + (", quenched" if last["quenched"] else ""))
 
-    return run_checking(check, interval, max_steps, f"equilibrium at p = {p:.6g}", report, strict)
+    hook = None
+    if history_to is not None:
+        hook = history.ContactHistory(max(1, round(loading.history_interval * t / O.dt)))
+    result = run_checking(check, interval, max_steps, f"equilibrium at p = {p:.6g}", report, strict, hook)
+    if hook is not None:
+        hook.write(history_to)
+    return result

@@ -224,6 +224,12 @@ class Loading:
     max_stage_time  a stage that is not equilibrated after this many inertial
                     times stops the run (its last state is kept).
     aggregation_time type 2: longest free aggregation, in T0.
+    history_at      the loading stage whose motion is recorded (Fig. 28, Table IV): its
+                    pressure, on the loading ladder; None: the paper's step, P* from
+                    0.177 to 0.2371, for cohesive samples, none for cohesionless ones;
+                    0: none.
+    history_interval time between two records of the contact list, in inertial times
+                    (the paper's 0.16 T0).
     p0_time         type 2: longest equilibration at P = 0, in T0.  The loose gel left
                     by aggregation is barely rigid: under pressure control at P = 0
                     it creeps (N = 200 with RR: Phi from 0.373 to 0.344 in 800 T0,
@@ -252,6 +258,8 @@ class Loading:
     max_stage_time: float = 5000.0
     aggregation_time: float = 5000.0
     p0_time: float = 100.0
+    history_at: float | None = None
+    history_interval: float = 0.16
 
     def __post_init__(self) -> None:
         _check(self.program in PROGRAMS, f"program must be one of {', '.join(PROGRAMS)}, got {self.program!r}")
@@ -267,8 +275,15 @@ class Loading:
         _check(0 <= self.cell_damping < 1, f"cell_damping must be in [0, 1), got {self.cell_damping}")
         _check(0 < self.e_t <= 1, f"e_t must be in (0, 1], got {self.e_t}")
         _check(0 < self.e_r <= 1, f"e_r must be in (0, 1], got {self.e_r}")
-        for name in ("tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time", "quench_time"):
+        _check(self.history_at is None or self.history_at >= 0, f"history_at must be >= 0, got {self.history_at}")
+        for name in ("history_interval", "tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time", "quench_time"):
             _check(getattr(self, name) > 0, f"{name} must be > 0, got {getattr(self, name)}")
+
+    def history_pressure(self, prep: Preparation) -> float | None:
+        """The pressure of the recorded loading stage (history_at), None for none."""
+        if self.history_at is None:
+            return None if prep.kind == "cohesionless" else 0.01 * P_FACTOR**11
+        return self.history_at or None
 
     def highest_pressure(self, prep: Preparation) -> float:
         if self.p_max is not None:
@@ -302,6 +317,9 @@ def check_consistent(law: ContactLaw, prep: Preparation, loading: Loading | None
             _check(any(abs(p / q - 1) < 1e-3 for q in ladder),
                    f"unload_from pressure {p} is not on the loading ladder ({', '.join(f'{q:.4g}' for q in ladder)})")
         _check(loading.program != "reload" or loading.unload_from, "program 'reload' needs unload_from")
+        p_h = loading.history_at
+        _check(not p_h or any(abs(p_h / q - 1) < 1e-3 for q in ladder[1:]),
+               f"history_at pressure {p_h} is not above the first on the loading ladder ({', '.join(f'{q:.4g}' for q in ladder)})")
     if prep.kind == "cohesionless":
         _check(not law.cohesive, "kind 'cohesionless' needs cohesive = False")
     else:

@@ -4,6 +4,8 @@ A stage starts from the saved state of its parent stage and ends in an
 equilibrated state (section II D 1), which is saved three ways, in this order:
   checkpoints/<stage>.yade.gz  YADE's binary save, to resume from (not committed);
   states/<stage>.npz           the engine-free state file the analyses read;
+  states/<stage>.history.npz   for the recorded loading stage only (Loading.history_at):
+                               its contact list every history_interval (history.py);
   summary.csv                  one row: pressure, Phi, coordination, the four
                                residuals, steps, simulated and wall time, provenance.
 The folder also holds parameters.json (the row's parameters) and stages.json (the
@@ -66,12 +68,14 @@ def _name(k: int, branch: str, p_display: float) -> str:
     return f"{k:02d}-{branch}-p{p_display:.4g}"
 
 
-def stages(row: Row) -> list[Stage]:
-    """The explicit stage list of a table row (section II C-D, Loading's docstring)."""
+def stages(row: Row, folder: Path = Path(".")) -> list[Stage]:
+    """The explicit stage list of a table row (section II C-D, Loading's docstring);
+    `folder` is the study's folder (the recorded stage writes its history there)."""
     law, prep, loading = row.law, row.prep, row.loading
     unit = 1.0 if law.cohesive else law.kappa  # reduced pressure per unit of the displayed one
     ladder = pressure_ladder(prep.first_pressure, loading.highest_pressure(prep), loading.p_factor)
     eq = lambda p_display, label: (lambda: compression.equilibrate(p_display * unit, loading, label))  # noqa: E731
+    history_path = lambda name: folder / "states" / f"{name}.history.npz"  # noqa: E731
     out: list[Stage] = []
 
     def add(name, branch, action):
@@ -93,8 +97,13 @@ def stages(row: Row) -> list[Stage]:
         add(first, "load", build_and_compress)
     if loading.program == "preparation":
         return out
+    p_history = loading.history_pressure(prep)
     for k, p in enumerate(ladder[1:], start=1):
-        add(_name(k, "load", p), "load", eq(p, _name(k, "load", p)))
+        name = _name(k, "load", p)
+        if p_history and abs(p / p_history - 1) < 1e-3:
+            add(name, "load", (lambda p=p, name=name: compression.equilibrate(p * unit, loading, name, history_to=history_path(name))))
+        else:
+            add(name, "load", eq(p, name))
     top = len(ladder) - 1
     if loading.program == "consolidation":
         for k, p in enumerate(reversed(ladder[:-1]), start=top + 1):
@@ -156,6 +165,36 @@ def parameters(row: Row) -> dict:
                 loading=dataclasses.asdict(row.loading))
 
 
+def newer_parameters(theirs: dict, mine: dict, row: Row) -> list[str] | None:
+    """Compare a folder's parameters.json with this row's parameters.
+
+    Returns the names this version has and the folder lacks, if every one of them is
+    at its default (a parameter added to the code since the run started, whose default
+    keeps the old behaviour); None if the parameters differ otherwise.
+    """
+    mine = json.loads(json.dumps(mine))
+    sections = dict(law=row.law, preparation=row.prep, loading=row.loading)
+    added = []
+    for key, value in mine.items():
+        if key not in sections:
+            if theirs.get(key) != value:
+                return None
+            continue
+        old = theirs.get(key, {})
+        defaults = {f.name: f.default for f in dataclasses.fields(sections[key])}
+        for name, v in value.items():
+            if name in old:
+                if old[name] != v:
+                    return None
+            elif defaults.get(name, dataclasses.MISSING) is not dataclasses.MISSING and json.loads(json.dumps(defaults[name])) == v:
+                added.append(f"{key}.{name}")
+            else:
+                return None
+        if set(old) - set(value):
+            return None
+    return None if set(theirs) - set(mine) else added
+
+
 # --- the runner -----------------------------------------------------------------------------
 
 class Study:
@@ -163,7 +202,7 @@ class Study:
 
     def __init__(self, row: Row, out: Path, log=print):
         self.row, self.out, self.log = row, Path(out), log
-        self.stages = stages(row)
+        self.stages = stages(row, self.out)
         self.by_name = {s.name: s for s in self.stages}
         self.summary = self.out / "summary.csv"
 
@@ -188,8 +227,12 @@ class Study:
         mine = parameters(self.row)
         if params_file.is_file():
             theirs = json.loads(params_file.read_text())
-            if theirs != json.loads(json.dumps(mine)):
+            added = newer_parameters(theirs, mine, self.row)
+            if added is None:
                 raise StudyError(f"{self.out} holds a run with other parameters ({params_file}); use another folder or remove it")
+            if added:
+                self.log(f"{params_file}: parameters added since this run started, at their defaults: {', '.join(added)}")
+                params_file.write_text(json.dumps(mine, indent=1, sort_keys=True) + "\n")
         else:
             params_file.write_text(json.dumps(mine, indent=1, sort_keys=True) + "\n")
         plan = [dict(stage=s.name, parent=s.parent, branch=s.branch) for s in self.stages]
