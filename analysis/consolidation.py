@@ -66,3 +66,45 @@ def fit_eq11(p, phi, p0: float, guess=(0.3, 1.0, 0.5)) -> Eq11Fit:
     p1 = float(np.exp(log_p1))
     return Eq11Fit(p0, float(phi0), float(lam), float(alpha), p1, float(phi_max(phi0, lam, p1, p0)),
                    dict(lam=float(err[1]), alpha=float(err[2]), p1=float(p1 * err[3]), c=float(err[0])))
+
+
+def eq7(p, phi_r: float, p_r: float, b_r: float):
+    """Phi = Phi_r + Phi_r (P - P_r) / B_r: linear elasticity about a reference state (Eq. 7);
+    P and B_r in the same unit (2D stresses)."""
+    return phi_r + phi_r * (np.asarray(p, dtype=float) - p_r) / b_r
+
+
+def recovered_share(phi_start: float, phi_top: float, phi_end: float) -> float:
+    """Share of the increase Phi_1 - Phi_0 recovered on decompression (section III A: > 90%
+    for the cohesionless cycle, a reversible elastic one)."""
+    return (phi_top - phi_end) / (phi_top - phi_start)
+
+
+def bootstrap_eq11(curves, p0: float, n_resamples: int = 200, seed: int = 0, guess=(0.3, 1.0, 0.5)) -> dict:
+    """Eq. 11 fitted to the sample-averaged curve, with bootstrap errors over samples.
+
+    curves: one (p, phi) pair of arrays per sample, on the same pressures.  Each resample
+    draws len(curves) samples with replacement and refits their mean 1/Phi; the errors are
+    the standard deviations of the refitted parameters (needs at least two samples).
+    """
+    if len(curves) < 2:
+        raise ValueError("a bootstrap over samples needs at least two samples")
+    p = np.asarray(curves[0][0], dtype=float)
+    inv = np.array([1.0 / np.asarray(phi, dtype=float) for _, phi in curves])
+    if any(len(c[0]) != len(p) or not np.allclose(c[0], p, rtol=1e-6) for c in curves):
+        raise ValueError("the samples' curves must share their pressures")
+
+    def fit(rows):
+        return fit_eq11(p, 1.0 / inv[rows].mean(axis=0), p0, guess)
+
+    best = fit(np.arange(len(curves)))
+    rng = np.random.default_rng(seed)
+    draws = []
+    for _ in range(n_resamples):
+        try:
+            draws.append(fit(rng.integers(0, len(curves), len(curves))))
+        except RuntimeError:  # a resample the fit does not converge on
+            continue
+    keys = ("lam", "alpha", "p1", "phi0", "phi_max")
+    spread = {k: float(np.std([getattr(d, k) for d in draws], ddof=1)) for k in keys}
+    return dict(fit=best, errors=spread, resamples=len(draws))

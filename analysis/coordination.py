@@ -54,3 +54,17 @@ def backbone(state, f1: float, eps: float = 1e-5) -> dict:
     between = ~(r[ids[:, 0]] | r[ids[:, 1]])
     n_bb = n - int(r.sum())
     return dict(x0=float(r.mean()), z_star=2.0 * int(between.sum()) / n_bb if n_bb else float("nan"))
+
+
+def eq8(p_over_kn, z0_star: float, k: float, beta: float):
+    """z* = z0* + K (P / K_N)^beta (Eq. 8, cohesionless backbone coordination)."""
+    return z0_star + k * np.asarray(p_over_kn, dtype=float) ** beta
+
+
+def fit_eq8(p_over_kn, z_star, guess=(3.0, 4.0, 0.4)) -> dict:
+    """Least squares of Eq. 8; values and one standard error from the covariance."""
+    from scipy.optimize import curve_fit
+
+    popt, pcov = curve_fit(eq8, np.asarray(p_over_kn, float), np.asarray(z_star, float), p0=guess, maxfev=20000)
+    err = np.sqrt(np.diag(pcov))
+    return dict(z0_star=popt[0], k=popt[1], beta=popt[2], z0_star_err=err[0], k_err=err[1], beta_err=err[2])

@@ -31,3 +31,18 @@ def pdf(values, bins):
     """Probability density of `values` on `bins` (edges): (centres, density)."""
     h, edges = np.histogram(values, bins=bins, density=True)
     return 0.5 * (edges[1:] + edges[:-1]), h
+
+
+def z2_tilde(state, kt_over_kn: float, kr_over_kn_a2: float) -> float:
+    """Z2 = <F_N^2 + (K_N/K_T) F_T^2 + (K_N/K_R) Gamma^2> / <F_N>^2 over the contacts (Eq. 15).
+
+    F_N is the total normal force N (what balances the stress; Eq. 16's B^R assumes the
+    force increments of a pressure step proportional to these forces); the rolling term
+    only when K_R > 0 (with a = 1, K_N / K_R = 1 / kr_over_kn_a2).
+    """
+    c = state.contact
+    n, t = state.fn[c], state.ft_total[c]
+    energy = n**2 + (t**2 / kt_over_kn if kt_over_kn > 0 else 0.0)
+    if kr_over_kn_a2 > 0:
+        energy = energy + state.rolling_moment[c] ** 2 / kr_over_kn_a2
+    return float(energy.mean() / n.mean() ** 2)

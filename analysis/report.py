@@ -28,6 +28,7 @@ import consolidation  # noqa: E402
 import coordination  # noqa: E402
 import forces  # noqa: E402
 import network  # noqa: E402
+import report_structure as structure  # noqa: E402
 import state as state_file  # noqa: E402
 from samples import expected_stages, load_samples  # noqa: E402
 
@@ -234,7 +235,8 @@ def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
             sets[target] = values
     if sets:
         every = np.concatenate([v for values in sets.values() for v in values])
-        bins = np.linspace(every.min(), every.max(), 61)
+        lo, hi = every.min(), every.max()
+        bins = np.linspace(lo, hi, 61) if hi > lo else np.linspace(lo - 0.5, hi + 0.5, 61)
     for target, values in sets.items():
         x, h = forces.pdf(np.concatenate(values), bins)
         ax.semilogy(x, np.where(h > 0, h, np.nan), "o-", ms=3, label=f"P* = {target:g} ({len(values)} state(s))")
@@ -293,13 +295,24 @@ def build(results: Path, out: Path) -> Path:
                   "## Table III: fit of Eq. 11 (regimes II-III)", "",
                   "Each type 2 sample's loading branch from the paper's P0* on; one standard error from the fit's covariance.", "",
                   table_iii(df), ""]
+        inv = structure.figure_inverse_phi(df, out, paper)
+        parts += ["## 1/Phi against ln P* with Eq. 11 (Fig. 11)", "", f"![1/Phi]({inv})" if inv else "missing (no type 2 loading state yet)", "",
+                  "## Cohesionless cycle (section III A) and Eq. 8", "", *structure.cohesionless_cycle(df), "",
+                  *structure.table_eq8(df, paper), "",
+                  "## Moist tamping (section III E)", "", *structure.moist_tamping(df, paper), "",
+                  "## Table IV: contact changes from P* = 0.177 to 0.237", "", *structure.table_iv(df, paper), ""]
+        hist = structure.figure_history(df, out)
+        parts += ["## Contact changes within that step (Fig. 28)", "",
+                  f"![contact history]({hist})" if hist else "missing (no recorded stage yet)", "",
+                  "## Displacement field, affine part removed (Fig. 27)", "", *structure.figure_displacement(df, out), ""]
         for title, name in (("Coordination numbers (Fig. 17)", figure_coordination(df, out)),
                             ("Normal force distributions (Fig. 18)", figure_force_pdf(df, out))):
             parts += [f"## {title}", "", f"![{title}]({name})" if name else "missing (no state at these pressures yet)", ""]
         parts += ["## Force networks (as Figs. 2-4)", "", *network_pictures(df, out), "",
                   "## Stages of each sample", ""]
         for (study, sample), g in df.groupby(["study", "sample"], sort=True):
-            parts += [f"### {study} / {sample}", "", stage_table(g), ""]
+            parts += [f"### {study} / {sample}", "", stage_table(g), "", "Microstructure of the same states:", "",
+                      *structure.microstructure_table(g), ""]
     path = out / "report.md"
     path.write_text("\n".join(parts) + "\n")
     return path

@@ -1,0 +1,227 @@
+"""The report's sections on structure: per-stage microstructure, contact changes (Table IV,
+Fig. 28), the displacement field (Fig. 27), the consolidation curve as 1/Phi (Fig. 11) and
+Eq. 8 for cohesionless backbones.  Each returns Markdown lines; report.py assembles them.
+A section without its states says so ("missing").
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import consolidation  # noqa: E402
+import contacts  # noqa: E402
+import coordination  # noqa: E402
+import displacement  # noqa: E402
+import forces  # noqa: E402
+import state as state_file  # noqa: E402
+
+#: the paper's Table IV step and Fig. 27's step, P* before and after
+TABLE_IV_STEP = (0.01 * 10 ** (10 / 8), 0.01 * 10 ** (11 / 8))
+FIG27_STEP = (0.01 * 10 ** (4 / 8), 0.01 * 10 ** (5 / 8))
+
+
+def law_of(folder) -> dict:
+    return json.loads((Path(folder) / "parameters.json").read_text())["law"]
+
+
+def state_path(r) -> Path:
+    return Path(r.folder) / "states" / f"{r.stage}.npz"
+
+
+def f1_of(r) -> float:
+    return max(r.f0, r.pressure)
+
+
+def stage_at(g: pd.DataFrame, p_star: float, branch: str = "load"):
+    rows = g[(g.branch == branch) & ((g.p_star / p_star - 1).abs() < 2e-3)]
+    return None if rows.empty else rows.iloc[0]
+
+
+def microstructure_table(g: pd.DataFrame) -> list[str]:
+    """Per stage: z+, z-, z0 (coordination.split), x0 and z* (backbone), x22, Z2 (Eq. 15), <N> against Eq. 13."""
+    law = law_of(g.folder.iloc[0])
+    kr = law["kr_over_kn_a2"] if law["mur_over_a"] > 0 else 0.0
+    lines = ["| stage | z+ | z- | z0 | x0 | z* | x22 | Z2 (Eq. 15) | <N> / Eq. 13 |", "|---|---|---|---|---|---|---|---|---|"]
+    for _, r in g.iterrows():
+        p = state_path(r)
+        if not p.is_file():
+            lines.append(f"| {r.stage} | state file missing | | | | | | | |")
+            continue
+        s = state_file.load(p)
+        c = coordination.split(s, f1_of(r))
+        bb = coordination.backbone(s, f1_of(r))
+        phi = np.pi * (s.radius**2).sum() / (s.cell[0] * s.cell[1])
+        eq13 = forces.eq13_mean_force(r.pressure, c["z"], phi, 2 * s.radius) if r.pressure > 0 else math.nan
+        ratio = forces.mean_normal_force(s) / eq13 if eq13 > 0 else math.nan
+        lines.append(f"| {r.stage} | {c['z_plus']:.3f} | {c['z_minus']:.3f} | {c['z_zero']:.3f} | {bb['x0']:.3f} | {bb['z_star']:.3f} | "
+                     f"{contacts.x22(s):.3f} | {forces.z2_tilde(s, law['kt_over_kn'], kr):.3f} | {'-' if math.isnan(ratio) else f'{ratio:.3f}'} |")
+    return lines
+
+
+def table_iv(df: pd.DataFrame, paper) -> list[str]:
+    """Contact changes in the loading step P* 0.177 -> 0.237 (Table IV)."""
+    lines = ["| sample | mu_R/a | dPhi (%) | dz (%) | N(=) | N(-) | N(+) |", "|---|---|---|---|---|---|---|"]
+    for mur in (0.005, 0.5):
+        case = f"mu_R/a={mur:g} P* 0.177->0.237"
+        ref = {q: paper(q, case)[0] for q in ("dPhi_percent", "dz_percent", "N_maintained", "N_destroyed", "N_created")}
+        n0 = ref["N_maintained"] + ref["N_destroyed"]
+        lines.append(f"| paper (N = 1400) | {mur:g} | {ref['dPhi_percent']:.1f} | {ref['dz_percent']:.2f} | {ref['N_maintained']:.0f} ({100 * ref['N_maintained'] / n0:.1f} %) | "
+                     f"{ref['N_destroyed']:.0f} ({100 * ref['N_destroyed'] / n0:.1f} %) | {ref['N_created']:.0f} ({100 * ref['N_created'] / n0:.1f} %) |")
+        found = False
+        for sample, g in df[(df.kind != "cohesionless") & (df.mur_over_a == mur)].groupby("sample"):
+            a, b = (stage_at(g, p) for p in TABLE_IV_STEP)
+            if a is None or b is None or not (state_path(a).is_file() and state_path(b).is_file()):
+                continue
+            found = True
+            c = contacts.changes(state_file.load(state_path(a)), state_file.load(state_path(b)))
+            lines.append(f"| {sample} (N = {g.n.iloc[0]}) | {mur:g} | {c['d_phi_pct']:.1f} | {c['d_z_pct']:.2f} | {c['maintained']} ({100 * c['maintained_frac']:.1f} %) | "
+                         f"{c['destroyed']} ({100 * c['destroyed_frac']:.1f} %) | {c['created']} ({100 * c['created_frac']:.1f} %) |")
+            diff = [c["d_phi_pct"] - ref["dPhi_percent"], c["d_z_pct"] - ref["dz_percent"]]
+            diff += [100 * (c[f"{k}_frac"] - ref[f"N_{k}"] / n0) for k in ("maintained", "destroyed", "created")]
+            lines.append(f"| difference (this - paper) | | {diff[0]:+.1f} | {diff[1]:+.2f} | {diff[2]:+.1f} points | {diff[3]:+.1f} points | {diff[4]:+.1f} points |")
+        if not found:
+            lines.append(f"| missing (no sample with both states) | {mur:g} | | | | | |")
+    return lines + ["", "Differences are plain differences (the paper gives no error bars for Table IV); fractions are of the initial "
+                    "contacts, contacts only (distant attractions left out)."]
+
+
+def figure_history(df: pd.DataFrame, out: Path) -> str | None:
+    """x+ and x- between records 0.16 T0 apart against the relative density increase (Fig. 28)."""
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    drawn = False
+    for sample, g in df.groupby("sample"):
+        for _, r in g[g.branch == "load"].iterrows():
+            p = Path(r.folder) / "states" / f"{r.stage}.history.npz"
+            if not p.is_file():
+                continue
+            h = contacts.history_rates(p)
+            line, = ax.plot(100 * h.rel_density, h.x_plus, "s", ms=3, label=f"{sample} x+ ({r.stage})")
+            ax.plot(100 * h.rel_density, h.x_minus, "^--", ms=3, lw=0.6, color=line.get_color(), mfc="none", label=f"{sample} x-")
+            drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("relative density increase (Phi / Phi_start - 1) [%]")
+    ax.set_ylabel("contacts gained x+ / lost x- since the previous record")
+    ax.set_yscale("symlog", linthresh=1e-3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out / "contact_history.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def figure_displacement(df: pd.DataFrame, out: Path) -> list[str]:
+    """Non-affine displacements from P* = 0.0316 to 0.0422 of type 2 samples with small RR (Fig. 27)."""
+    lines = []
+    for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample"):
+        a, b = (stage_at(g, p) for p in FIG27_STEP)
+        if a is None or b is None or not (state_path(a).is_file() and state_path(b).is_file()):
+            continue
+        sa, sb = state_file.load(state_path(a)), state_file.load(state_path(b))
+        d = displacement.fields(sa, sb)
+        c = contacts.changes(sa, sb)
+        name = f"displacement_{sample}.png"
+        displacement.draw(sa, sb, out / name, f"{sample}: {a.stage} -> {b.stage}, affine part removed (grey: contacts lost)")
+        lines += [f"![{sample} displacements]({name})", "",
+                  f"{sample}: Phi {a.phi:.4f} -> {b.phi:.4f}; rms affine displacement {d['rms_affine']:.4f} a, rms non-affine "
+                  f"{d['rms_nonaffine']:.4f} a; contacts maintained {100 * c['maintained_frac']:.1f} % (paper: more than 90 %)."]
+    return lines or ["missing (no type 2 sample with small RR has both states yet)"]
+
+
+def figure_inverse_phi(df: pd.DataFrame, out: Path, paper) -> str | None:
+    """1/Phi against ln P* on loading, with the fit of Eq. 11 (Fig. 11)."""
+    sel = df[(df.kind == "type2") & (df.branch == "load")]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    drawn = False
+    for sample, g in sel.groupby("sample"):
+        mur = g.mur_over_a.iloc[0]
+        p0 = paper("P0*", f"mu_R/a={mur:g}")[0] if mur in (0.0, 0.005, 0.5) else g.p_star.min()
+        line, = ax.plot(g.p_star, 1 / g.phi, "o", ms=4, label=f"{sample} (mu_R/a = {mur:g})")
+        drawn = True
+        pts = g[g.p_star >= p0 * (1 - 1e-3)]
+        if len(pts) >= 8:
+            f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
+            q = np.geomspace(p0, g.p_star.max(), 200)
+            ax.plot(q, consolidation.eq11(q, f.phi0, f.lam, f.alpha, f.p1, p0), "-", color=line.get_color(), lw=1,
+                    label=f"Eq. 11: lambda {f.lam:.3f}, alpha {f.alpha:.2f}, P1* {f.p1:.2f}")
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xscale("log")
+    ax.set_xlabel("P* (log scale)")
+    ax.set_ylabel("1 / Phi")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out / "inverse_phi.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def table_eq8(df: pd.DataFrame, paper) -> list[str]:
+    """Eq. 8 fitted to z*(P/K_N) of each cohesionless sample, loading and unloading branches."""
+    lines = ["| sample | branch | points | z0* | K | beta | paper z0* | paper K | paper beta |", "|---|---|---|---|---|---|---|---|---|"]
+    for sample, g in df[df.kind == "cohesionless"].groupby("sample"):
+        rr = "RR" if g.rr.iloc[0] else "noRR"
+        for branch, word in (("load", "load"), ("unload", "unload")):
+            pts = []
+            for _, r in g[g.branch == branch].iterrows():
+                if state_path(r).is_file():
+                    pts.append((r.p_over_kn, coordination.backbone(state_file.load(state_path(r)), f1_of(r))["z_star"]))
+            refs = " | ".join(f"{v:.3g}" + (f" +- {e:.2g}" if e else "") for v, e in (paper(q, f"cohesionless {rr} {word}") for q in ("z0*", "K", "beta")))
+            if len(pts) < 5:
+                lines.append(f"| {sample} | {branch} | {len(pts)} | missing (fewer than 5 states) | | | {refs} |")
+                continue
+            p, z = np.array(pts).T
+            try:
+                f = coordination.fit_eq8(p, z)
+            except RuntimeError:
+                lines.append(f"| {sample} | {branch} | {len(pts)} | fit did not converge | | | {refs} |")
+                continue
+            lines.append(f"| {sample} | {branch} | {len(pts)} | {f['z0_star']:.3f} +- {f['z0_star_err']:.3f} | {f['k']:.2f} +- {f['k_err']:.2f} | "
+                         f"{f['beta']:.2f} +- {f['beta_err']:.2f} | {refs} |")
+    return lines if len(lines) > 2 else lines + ["| missing (no cohesionless sample yet) | | | | | | | | |"]
+
+
+def cohesionless_cycle(df: pd.DataFrame) -> list[str]:
+    """Share of the density increase recovered on decompression (section III A: more than 90 %)."""
+    lines = []
+    for sample, g in df[df.kind == "cohesionless"].groupby("sample"):
+        load, unload = g[g.branch == "load"], g[g.branch == "unload"]
+        if unload.empty or not unload.stage.iloc[-1].endswith(load.stage.iloc[0].split("-p")[1]):
+            lines.append(f"- {sample}: missing (cycle not finished)")
+            continue
+        share = consolidation.recovered_share(load.phi.iloc[0], g.phi.max(), unload.phi.iloc[-1])
+        lines.append(f"- {sample}: Phi {load.phi.iloc[0]:.4f} -> {g.phi.max():.4f} -> {unload.phi.iloc[-1]:.4f}, "
+                     f"recovered share {100 * share:.0f} % (paper: more than 90 %)")
+    return lines or ["- missing (no cohesionless sample yet)"]
+
+
+def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
+    """Section III E: F0 set to zero at the top pressure, then unloaded to P / K_N = 1e-5."""
+    lines = []
+    for sample, g in df[df.program == "moist_tamping"].groupby("sample"):
+        tamp = g[g.branch == "tamp"]
+        top = g[g.branch == "load"]
+        if tamp.empty or top.empty:
+            lines.append(f"- {sample}: missing (not tamped yet)")
+            continue
+        ref = paper("Phi", f"cohesionless {'RR' if g.rr.iloc[0] else 'noRR'} P/K_N=1e-5")[0]
+        text = (f"- {sample}: Phi_max {top.phi.max():.4f} at P* = {top.p_star.iloc[-1]:.4g}; F0 off: {tamp.phi.iloc[0]:.4f}; "
+                f"last ({tamp.stage.iloc[-1]}): {tamp.phi.iloc[-1]:.4f}; cohesionless Table II value {ref:.3f}")
+        a, b = top.iloc[-1], tamp.iloc[0]
+        if state_path(a).is_file() and state_path(b).is_file():
+            c = contacts.changes(state_file.load(state_path(a)), state_file.load(state_path(b)))
+            text += f"; contacts when F0 goes to zero: {c['maintained']} kept, {c['destroyed']} lost, {c['created']} created"
+        lines.append(text)
+    return lines or ["- missing (no moist-tamping sample yet)"]

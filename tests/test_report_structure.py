@@ -1,0 +1,45 @@
+"""The report's structure sections on a hand-built sample whose contact changes are known."""
+import dataclasses
+import json
+
+import numpy as np
+import pandas as pd
+
+import report
+from params import ContactLaw, Loading, Preparation
+from state import State
+from synthetic import lattice_state, save
+
+
+def summary_row(stage, p, phi, branch="load", f0=1.0):
+    return dict(stage=stage, parent="", branch=branch, pressure=p, p_star=p if f0 else np.nan, p_over_kn=p / 1e5, f0=f0, phi=phi, z=4.0,
+                z_contacts=4.0, n_distant=0, res_force=0, res_moment=0, res_stress=0, res_kinetic=0, f1=max(f0, p), equilibrated=True,
+                steps=1, sim_time=1.0, wall_time_s=1.0, iter=1, cell_l1=6.0, cell_l2=6.0, git="abc", yade="2025.2.0", threads=1)
+
+
+def write_sample(folder, law, prep, rows, states):
+    (folder / "states").mkdir(parents=True)
+    params = dict(description=folder.name, law=dataclasses.asdict(law), preparation=dataclasses.asdict(prep), loading=dataclasses.asdict(Loading()))
+    (folder / "parameters.json").write_text(json.dumps(params))
+    pd.DataFrame(rows).to_csv(folder / "summary.csv", index=False)
+    for name, s in states.items():
+        save(s, folder / "states" / f"{name}.npz")
+
+
+def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_states(tmp_path):
+    a = lattice_state(n_side=6)
+    m = len(a.ids)
+    b = State(dict(a.arrays, contact=np.arange(m) >= 4, cell=a.cell * 0.99, pos=(a.pos * 0.99) % (a.cell * 0.99)), {})  # 4 of 72 lost
+    stages = {"04-load-p0.03162": a, "05-load-p0.04217": b, "10-load-p0.1778": a, "11-load-p0.2371": b}
+    rows = [summary_row(k, float(k.split("-p")[1]), 0.785) for k in stages]
+    folder = tmp_path / "series" / "t2RR"
+    write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2"), rows, stages)
+    np.savez(folder / "states" / "11-load-p0.2371.history.npz", event_record=np.array([0, 0, 1]), event_ids=np.array([[0, 1], [1, 2], [0, 1]]),
+             event_created=np.array([True, True, False]), n_contacts=np.array([2, 1]), t=np.array([0.0, 0.16]), phi=np.array([0.5, 0.501]))
+    out = tmp_path / "report"
+    text = report.build(tmp_path, out).read_text()
+    assert f"| t2RR (N = 1400) | 0.005 | 2.0 | {100 * (68 / 72 - 1):.2f} | 68 (94.4 %) | 4 (5.6 %) | 0 (0.0 %) |" in text
+    assert "| difference (this - paper) | | -1.2 |" in text  # 2.0 % against the paper's 3.2 %
+    assert (out / "displacement_t2RR.png").is_file() and (out / "contact_history.png").is_file()
+    assert "rms non-affine 0.0000 a; contacts maintained 94.4 %" in text  # a homogeneous compression is all affine
+    assert "| 04-load-p0.03162 | 4.000 | 0.000 | 0.000 | 0.000 | 4.000 | 0.000 | 1.000 |" in text  # square lattice, equal forces: Z2 = 1
