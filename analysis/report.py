@@ -265,8 +265,11 @@ def table_iii(df: pd.DataFrame) -> str:
         samples = loads[loads.mur_over_a == mur].groupby("sample") if len(loads) else []
         if not len(samples):
             lines.append(f"| missing | {mur:g} | 0 | missing | missing | missing | missing | missing | {refs} |")
+        curves = []
         for sample, g in samples:
             pts = g[g.p_star >= p0 * (1 - 1e-3)]
+            if len(pts) >= 8:
+                curves.append((pts.p_star.values, pts.phi.values))
             if len(pts) < 8:
                 lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (fewer than 8 loading states above P0* = {p0:g}) | | | | | {refs} |")
                 continue
@@ -274,6 +277,13 @@ def table_iii(df: pd.DataFrame) -> str:
             e = f.errors
             lines.append(f"| {sample} | {mur:g} | {len(pts)} | {f.lam:.3f} +- {e['lam']:.3f} | {f.alpha:.2f} +- {e['alpha']:.2f} | "
                          f"{f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.3f} | {f.phi_max:.4f} | {refs} |")
+        same = [c for c in curves if len(c[0]) == len(curves[0][0]) and np.allclose(c[0], curves[0][0], rtol=1e-6)] if curves else []
+        if len(same) >= 2:
+            b = consolidation.bootstrap_eq11(same, p0)
+            f, e = b["fit"], b["errors"]
+            lines.append(f"| mean of {len(same)} samples (bootstrap, {b['resamples']} resamples) | {mur:g} | {len(same[0][0])} | {f.lam:.3f} +- {e['lam']:.3f} | "
+                         f"{f.alpha:.2f} +- {e['alpha']:.2f} | {f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.4f} +- {e['phi0']:.4f} | "
+                         f"{f.phi_max:.4f} +- {e['phi_max']:.4f} | {refs} |")
     return "\n".join(lines)
 
 
@@ -293,7 +303,8 @@ def build(results: Path, out: Path) -> Path:
                   "standard deviation; deviation in units of the combined error bars.", "", table_ii(df), "",
                   "## Consolidation", "", phi_max(df), "", f"![Phi against pressure]({figure_phi(df, out)})", "",
                   "## Table III: fit of Eq. 11 (regimes II-III)", "",
-                  "Each type 2 sample's loading branch from the paper's P0* on; one standard error from the fit's covariance.", "",
+                  "Each type 2 sample's loading branch from the paper's P0* on; one standard error from the fit's covariance; "
+                  "with two samples or more, the fit of their mean 1/Phi with bootstrap errors over samples.", "",
                   table_iii(df), ""]
         inv = structure.figure_inverse_phi(df, out, paper)
         parts += ["## 1/Phi against ln P* with Eq. 11 (Fig. 11)", "", f"![1/Phi]({inv})" if inv else "missing (no type 2 loading state yet)", "",

@@ -70,20 +70,28 @@ def test_the_report_shows_missing_runs_as_missing(tmp_path):
 def test_the_report_fits_eq11_to_a_consolidation_curve(tmp_path):
     import consolidation as cons
 
-    sample = tmp_path / "series" / "synthetic"
-    sample.mkdir(parents=True)
-    params = dict(description="synthetic", law=dict(mur_over_a=0.005, kr_over_kn_a2=1e-4), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
-                  loading=dict(program="consolidation"))
-    (sample / "parameters.json").write_text(json.dumps(params))
     p = 0.01 * 10 ** (np.arange(26) / 8)
     truth = dict(phi0=0.515, lam=0.194, alpha=1.08, p1=0.900, p0=0.0316)
-    rows = [dict(stage=f"{k:02d}-load-p{q:.4g}", parent="", branch="load", pressure=q, p_star=q, p_over_kn=q / 1e5, f0=1.0, phi=1 / cons.eq11(q, **truth),
-                 z=3.0, z_contacts=3.0, n_distant=0, res_force=0, res_moment=0, res_stress=0, res_kinetic=0, f1=max(1.0, q), equilibrated=True,
-                 steps=1, sim_time=1.0, wall_time_s=1.0, iter=k, cell_l1=40.0, cell_l2=40.0, git="abc", yade="2025.2.0", threads=1)
-            for k, q in enumerate(p)]
-    pd.DataFrame(rows).to_csv(sample / "summary.csv", index=False)
+    for name, offset in (("synthetic", 0.0), ("shifted", 0.004)):  # two samples, 1/Phi shifted by 0.004
+        sample = tmp_path / "series" / name
+        sample.mkdir(parents=True)
+        params = dict(description=name, law=dict(mur_over_a=0.005, kr_over_kn_a2=1e-4), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
+                      loading=dict(program="consolidation"))
+        (sample / "parameters.json").write_text(json.dumps(params))
+        rows = [dict(stage=f"{k:02d}-load-p{q:.4g}", parent="", branch="load", pressure=q, p_star=q, p_over_kn=q / 1e5, f0=1.0,
+                     phi=1 / (cons.eq11(q, **truth) + offset), z=3.0, z_contacts=3.0, n_distant=0, res_force=0, res_moment=0, res_stress=0,
+                     res_kinetic=0, f1=max(1.0, q), equilibrated=True, steps=1, sim_time=1.0, wall_time_s=1.0, iter=k, cell_l1=40.0, cell_l2=40.0,
+                     git="abc", yade="2025.2.0", threads=1)
+                for k, q in enumerate(p)]
+        pd.DataFrame(rows).to_csv(sample / "summary.csv", index=False)
     text = report.build(tmp_path, tmp_path / "report").read_text()
     line = next(l for l in text.splitlines() if l.startswith("| synthetic | 0.005 |"))
     cells = [c.strip() for c in line.split("|")]
     assert cells[4].startswith("0.194") and cells[8].startswith("0.774")  # lambda and Phi_max recovered
+    mean = next(l for l in text.splitlines() if l.startswith("| mean of 2 samples"))
+    cells = [c.strip() for c in mean.split("|")]
+    lam, lam_err = (float(x) for x in cells[4].split("+-"))
+    assert lam == pytest.approx(0.194, abs=1e-3) and lam_err < 1e-3  # a uniform shift of 1/Phi leaves lambda alone
+    phi0, phi0_err = (float(x) for x in cells[7].split("+-"))
+    assert phi0 == pytest.approx(1 / (1 / 0.515 + 0.002), abs=6e-4) and 0 < phi0_err < 2e-3  # printed to 3 digits
     assert "| missing | 0 | 0 | missing |" in text  # no sample without RR
