@@ -198,3 +198,25 @@ def test_a_parameter_added_since_a_run_started_is_accepted_at_its_default_only(r
     changed = Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3), Loading(p_max=0.018, history_interval=0.2), "tiny")
     with pytest.raises(StudyError, match="other parameters"):
         Study(changed, folder).run()
+
+
+def test_a_small_unloading_in_yade_gives_the_strain_of_the_stiffness_matrix(reference):
+    """Independent of the matrix: unload an equilibrated state by 5% in YADE; Delta ln A = -Delta P / B (2D)."""
+    import compression
+    import moduli
+    from state import load
+
+    out, _ = reference
+    stage = "02-load-p0.01778"
+    s = load(out / "states" / f"{stage}.npz")
+    law = ContactLaw(mur_over_a=0.005)
+    b = moduli.of_state(s, law.kn, law.kt_over_kn * law.kn, law.kr_over_kn_a2 * law.kn, 1.0, law.d0_over_a)
+    O.load(str(out / "checkpoints" / f"{stage}.yade.gz"))
+    p = s.meta["stage"]["pressure"]
+    area = O.cell.hSize[0, 0] * O.cell.hSize[1, 1]
+    dp = -0.05 * p
+    compression.equilibrate(p + dp, Loading())
+    strain = np.log(O.cell.hSize[0, 0] * O.cell.hSize[1, 1] / area)
+    O.reset()
+    # 0.3% found; the stress tolerance 1e-5 F1 is 1.1% of Delta P
+    assert strain == pytest.approx(-dp / b.bulk, rel=0.02)

@@ -1,0 +1,108 @@
+"""Elastic moduli of an equilibrated periodic state from its stiffness matrix (section II D 3, Eqs. 6, 14, 16).
+
+K U = F_ext (Eq. 6) with zero forces and moments on the disks and the stress increments
+(Delta sigma_1, Delta sigma_2) = (1, 0), then (0, 1), on the strains gives the compliance
+S_ab = eps_a / Delta sigma_b; for a (statistically) isotropic sample, with S symmetrised,
+B = (C11 + C12) / 2 = 1 / (2 (S11 + S12)) and G = (C11 - C12) / 2 = 1 / (2 (S11 - S12)).
+
+Floppy modes that do not couple to the strains are eliminated before solving:
+  - disks outside the largest cluster of bonded disks (rattlers and loose clusters: their
+    rigid motions are free);
+  - without rolling stiffness, disks with fewer than two contacts, recursively (a disk
+    on one contact turns and swings freely about it);
+  - the rigid translation of the whole packing (one disk's translation is held).
+A mechanism left after that couples to the strains (or is not one of these): it is
+reported as MechanismError, never turned into a number.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.csgraph as csgraph
+import scipy.sparse.linalg as spla
+
+import stiffness
+
+
+class MechanismError(RuntimeError):
+    """The network has a mechanism that couples to the strains: no finite moduli."""
+
+
+@dataclass(frozen=True)
+class Moduli:
+    compliance: np.ndarray  # S (2 x 2), symmetrised
+    stiffness: np.ndarray  # C = S^-1
+    bulk: float  # B
+    shear: float  # G
+    n_kept: int  # disks in the solved network
+    strains: np.ndarray  # (2, 2): column b = strains under the unit stress increment b
+
+
+def floppy_disks(b: stiffness.Bonds, n: int) -> np.ndarray:
+    """Disks to eliminate (see the module docstring)."""
+    keep = np.ones(n, bool)
+    rolling = bool((b.kr > 0).any())
+    contact = (b.kn > 0) & (b.kt > 0)
+    while True:
+        alive = keep[b.ids[:, 0]] & keep[b.ids[:, 1]]
+        graph = sp.coo_matrix((np.ones(alive.sum()), (b.ids[alive, 0], b.ids[alive, 1])), shape=(n, n))
+        _, label = csgraph.connected_components(graph, directed=False)
+        largest = np.bincount(label[keep]).argmax() if keep.any() else 0
+        new_keep = keep & (label == largest)
+        if not rolling:
+            count = np.bincount(b.ids[alive & contact].ravel(), minlength=n)
+            new_keep &= count >= 2
+        if (new_keep == keep).all():
+            return ~keep
+        keep = new_keep
+
+
+def solve(b: stiffness.Bonds, n: int, cell, geometric: bool = False, pivot_tol: float = 1e-11) -> Moduli:
+    """Compliance and moduli of the periodic network of n disks in the cell (L1, L2)."""
+    removed = floppy_disks(b, n)
+    kept = np.flatnonzero(~removed)
+    if len(kept) < 2:
+        raise MechanismError("fewer than two disks in a rigid cluster")
+    inside = ~(removed[b.ids[:, 0]] | removed[b.ids[:, 1]])  # bonds of eliminated disks also leave the strain block
+    k = stiffness.assemble(b.subset(inside), n, periodic=True, geometric=geometric)
+    dofs = np.concatenate([np.ravel(np.column_stack([3 * kept, 3 * kept + 1, 3 * kept + 2])), [3 * n, 3 * n + 1]])
+    dofs = dofs[2:]  # hold the first kept disk's translation (the rigid translation)
+    kk = sp.csc_matrix(k[dofs][:, dofs])
+    try:
+        lu = spla.splu(kk)
+    except RuntimeError as e:
+        raise MechanismError(f"singular stiffness matrix ({e})") from None
+    pivots = np.abs(lu.U.diagonal())
+    if pivots.min() < pivot_tol * pivots.max():
+        raise MechanismError(f"a mechanism couples to the strains (smallest pivot {pivots.min():.2e} of {pivots.max():.2e})")
+    area = float(cell[0] * cell[1])
+    rhs = np.zeros((len(dofs), 2))
+    rhs[-2, 0] = rhs[-1, 1] = area  # work of a unit stress increment: A Delta sigma eps
+    u = lu.solve(rhs)
+    strains = u[-2:, :]
+    s = 0.5 * (strains + strains.T)
+    s11, s12 = 0.5 * (s[0, 0] + s[1, 1]), s[0, 1]
+    sym = np.array([[s11, s12], [s12, s11]])
+    if not np.all(np.isfinite(sym)) or s11 - abs(s12) <= 0:
+        raise MechanismError(f"the compliance is not positive definite (S11 {s11:.3e}, S12 {s12:.3e})")
+    return Moduli(compliance=sym, stiffness=np.linalg.inv(sym), bulk=1 / (2 * (s11 + s12)), shear=1 / (2 * (s11 - s12)),
+                  n_kept=len(kept), strains=strains)
+
+
+def of_state(state, kn: float, kt: float, kr: float, f0: float = 1.0, d0: float = 1e-3, geometric: bool = False) -> Moduli:
+    """Moduli of a state file with the given spring constants (K_R its own parameter: Figs. 21b, 26)."""
+    return solve(stiffness.bonds_of(state, kn, kt, kr, f0, d0), len(state.radius), state.cell, geometric)
+
+
+def voigt_bulk(z: float, phi: float, kn: float, diameters) -> float:
+    """B^V = z Phi (<d^2> + <d>^2) K_N / (4 pi <d^2>) (Eq. 14); 55 z Phi K_N / (112 pi) for d uniform in [a/2, a]."""
+    d = np.asarray(diameters, float)
+    return float(z * phi * ((d**2).mean() + d.mean() ** 2) * kn / (4 * np.pi * (d**2).mean()))
+
+
+def reuss_bulk(z: float, phi: float, kn: float, diameters, z2: float) -> float:
+    """B^R = z Phi <d>^2 K_N / (2 pi <d^2> Z2) (Eq. 16), Z2 of Eq. 15 (forces.z2_tilde)."""
+    d = np.asarray(diameters, float)
+    return float(z * phi * d.mean() ** 2 * kn / (2 * np.pi * (d**2).mean() * z2))

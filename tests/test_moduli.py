@@ -1,0 +1,112 @@
+"""Elastic moduli from the stiffness matrix (section II D 3) against exact results:
+a triangular lattice (affine response exact), straight chains (their compliances derived
+here from the contact springs, compared with Eq. 18), floppy modes and a mechanism."""
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+
+import moduli
+import stiffness
+
+
+def triangular_bonds(nx=6, ny=6, d=1.0, kn=1e5, kt=1e5, kr=0.0):
+    """A periodic triangular lattice of equal disks of diameter d (nx x ny, ny even): 3 bonds per disk."""
+    h = d * np.sqrt(3) / 2
+    pos = np.array([[(i + 0.5 * (j % 2)) * d, j * h] for j in range(ny) for i in range(nx)])
+    ids, branch = [], []
+    for j in range(ny):
+        for i in range(nx):
+            k = j * nx + i
+            up = (j + 1) % ny
+            # right, upper-right and upper-left neighbours
+            right = j * nx + (i + 1) % nx
+            if j % 2 == 0:
+                ur, ul = up * nx + i, up * nx + (i - 1) % nx
+            else:
+                ur, ul = up * nx + (i + 1) % nx, up * nx + i
+            for other, v in ((right, (d, 0.0)), (ur, (d / 2, h)), (ul, (-d / 2, h))):
+                ids.append((k, other))
+                branch.append(v)
+    ids, branch = np.array(ids), np.array(branch)
+    m = len(ids)
+    b = stiffness.Bonds(ids=ids, branch=branch, normal=branch / d, r1=np.full(m, d / 2), r2=np.full(m, d / 2),
+                        kn=np.full(m, kn), kt=np.full(m, kt), kr=np.full(m, kr), fn=np.ones(m))
+    return b, pos, np.array([nx * d, ny * h])
+
+
+@pytest.mark.parametrize("kt_over_kn,kr", [(1.0, 0.0), (0.5, 0.0), (0.2, 1e-4 * 1e5)])
+def test_a_triangular_lattice_has_the_affine_moduli(kt_over_kn, kr):
+    """Every disk is a centre of inversion: the affine field is exact, B = sqrt(3) K_N / 2, G = sqrt(3) (K_N + K_T) / 4."""
+    kn = 1e5
+    b, pos, cell = triangular_bonds(kt=kt_over_kn * kn, kr=kr)
+    m = moduli.solve(b, len(pos), cell)
+    assert m.bulk == pytest.approx(np.sqrt(3) * kn / 2, rel=1e-9)
+    assert m.shear == pytest.approx(np.sqrt(3) * kn * (1 + kt_over_kn) / 4, rel=1e-9)
+    # Eq. 14 is exact here: z = 6, Phi = pi / (2 sqrt 3), one diameter
+    phi = np.pi / (2 * np.sqrt(3))
+    assert moduli.voigt_bulk(6, phi, kn, [1.0]) == pytest.approx(m.bulk, rel=1e-12)
+    assert moduli.reuss_bulk(6, phi, kn, [1.0], z2=1.0) == pytest.approx(m.bulk, rel=1e-12)  # equal forces, one diameter
+
+
+def test_a_disk_without_bonds_and_a_loose_cluster_are_eliminated():
+    b, pos, cell = triangular_bonds()
+    n = len(pos)
+    # two extra disks bonded to each other only (a loose pair) and one isolated disk
+    extra = stiffness.Bonds(ids=np.vstack([b.ids, [[n, n + 1]]]), branch=np.vstack([b.branch, [[1.0, 0.0]]]),
+                            normal=np.vstack([b.normal, [[1.0, 0.0]]]), r1=np.append(b.r1, 0.5), r2=np.append(b.r2, 0.5),
+                            kn=np.append(b.kn, 1e5), kt=np.append(b.kt, 1e5), kr=np.append(b.kr, 0.0), fn=np.append(b.fn, 1.0))
+    ref = moduli.solve(b, n, cell)
+    m = moduli.solve(extra, n + 3, cell)
+    assert m.n_kept == n
+    assert m.bulk == pytest.approx(ref.bulk, rel=1e-10) and m.shear == pytest.approx(ref.shear, rel=1e-10)
+
+
+def test_a_mechanism_coupled_to_a_strain_is_reported_not_computed():
+    """Horizontal chains only: nothing resists the vertical strain."""
+    b, pos, cell = triangular_bonds()
+    horizontal = np.abs(b.branch[:, 1]) < 1e-12
+    sub = b.subset(horizontal)
+    with pytest.raises(moduli.MechanismError):
+        moduli.solve(sub, len(pos), cell)
+
+
+def chain_bonds(n, radius=0.5, kn=1e5, kt=1e5, kr=10.0):
+    m = n - 1
+    ids = np.array([[k, k + 1] for k in range(m)])
+    branch = np.tile([2 * radius, 0.0], (m, 1))
+    return stiffness.Bonds(ids=ids, branch=branch, normal=np.tile([1.0, 0.0], (m, 1)), r1=np.full(m, radius), r2=np.full(m, radius),
+                           kn=np.full(m, kn), kt=np.full(m, kt), kr=np.full(m, kr), fn=np.zeros(m))
+
+
+def chain_compliance(n, radius, kn, kt, kr):
+    """Disk 0 clamped; the effective contact at the chain's middle x_m = (n - 1) R: generalised
+    displacements of disk n-1's material point at x_m under a force (F_x, F_y) applied there and a moment."""
+    k = stiffness.assemble(chain_bonds(n, radius, kn, kt, kr), n, periodic=False).tocsc()[3:, 3:]
+    lever = (n - 1) * radius - 2 * (n - 1) * radius  # x_m - x_{n-1}
+    # loads at x_m transported to disk n-1's centre: a force F_y at x_m gives the moment F_y (x_m - x_{n-1})
+    load = np.zeros((k.shape[0], 3))
+    last = 3 * (n - 2)
+    load[last, 0] = 1.0
+    load[last + 1, 1] = 1.0
+    load[last + 2, 1] = lever
+    load[last + 2, 2] = 1.0
+    u = spla.splu(k).solve(load)
+    ux, uy, th = u[last], u[last + 1], u[last + 2]
+    point_y = uy + th * lever  # transverse displacement of the material point at x_m
+    return ux[0], point_y[1], th[2], point_y[2], th[1]
+
+
+@pytest.mark.parametrize("n", [2, 3, 5, 10, 20])
+def test_straight_chains_have_the_compliances_summed_over_their_contacts(n):
+    """Each contact k carries the transmitted force T and the moment Gamma + T s_k, s_k = (n - 2k) R its distance
+    to the middle; the complementary energy gives
+      1/K_N^(n) = (n-1)/K_N,  1/K_R^(n) = (n-1)/K_R,  1/K_T^(n) = (n-1)/K_T + n (n-1) (n-2) R^2 / (3 K_R),
+    and no coupling between force and moment about the middle (sum of s_k = 0).
+    Eq. 18's normal and rolling lines agree; its tangential line, (n-1)(4n^2 - 11n + 6) R^2 / (3 K_R), does not
+    (it is 3 times this at n = 3 and 4 times for long chains)."""
+    r, kn, kt, kr = 0.5, 1e5, 3e4, 10.0
+    cn, ct, cr, c_tr, c_rt = chain_compliance(n, r, kn, kt, kr)
+    assert cn == pytest.approx((n - 1) / kn, rel=1e-9)
+    assert cr == pytest.approx((n - 1) / kr, rel=1e-9)
+    assert ct == pytest.approx((n - 1) / kt + n * (n - 1) * (n - 2) * r**2 / (3 * kr), rel=1e-9)
+    assert abs(c_tr) < 1e-9 * cr and abs(c_rt) < 1e-9 * cr
