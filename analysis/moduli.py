@@ -59,28 +59,36 @@ def floppy_disks(b: stiffness.Bonds, n: int) -> np.ndarray:
         keep = new_keep
 
 
-def solve(b: stiffness.Bonds, n: int, cell, geometric: bool = False, pivot_tol: float = 1e-11) -> Moduli:
-    """Compliance and moduli of the periodic network of n disks in the cell (L1, L2)."""
+def _unit_responses(b: stiffness.Bonds, n: int, cell, geometric: bool, pivot_tol: float):
+    """Factor the reduced matrix and solve for the two unit stress increments.
+
+    Returns (U (3N + 2, 2) with zeros on eliminated dofs, bonds kept, mask of kept bonds, disks kept)."""
     removed = floppy_disks(b, n)
     kept = np.flatnonzero(~removed)
     if len(kept) < 2:
         raise MechanismError("fewer than two disks in a rigid cluster")
     inside = ~(removed[b.ids[:, 0]] | removed[b.ids[:, 1]])  # bonds of eliminated disks also leave the strain block
-    k = stiffness.assemble(b.subset(inside), n, periodic=True, geometric=geometric)
+    bonds = b.subset(inside)
+    k = stiffness.assemble(bonds, n, periodic=True, geometric=geometric)
     dofs = np.concatenate([np.ravel(np.column_stack([3 * kept, 3 * kept + 1, 3 * kept + 2])), [3 * n, 3 * n + 1]])
     dofs = dofs[2:]  # hold the first kept disk's translation (the rigid translation)
-    kk = sp.csc_matrix(k[dofs][:, dofs])
     try:
-        lu = spla.splu(kk)
+        lu = spla.splu(sp.csc_matrix(k[dofs][:, dofs]))
     except RuntimeError as e:
         raise MechanismError(f"singular stiffness matrix ({e})") from None
     pivots = np.abs(lu.U.diagonal())
     if pivots.min() < pivot_tol * pivots.max():
         raise MechanismError(f"a mechanism couples to the strains (smallest pivot {pivots.min():.2e} of {pivots.max():.2e})")
-    area = float(cell[0] * cell[1])
     rhs = np.zeros((len(dofs), 2))
-    rhs[-2, 0] = rhs[-1, 1] = area  # work of a unit stress increment: A Delta sigma eps
-    u = lu.solve(rhs)
+    rhs[-2, 0] = rhs[-1, 1] = float(cell[0] * cell[1])  # work of a unit stress increment: A Delta sigma eps
+    u = np.zeros((3 * n + 2, 2))
+    u[dofs] = lu.solve(rhs)
+    return u, bonds, inside, kept
+
+
+def solve(b: stiffness.Bonds, n: int, cell, geometric: bool = False, pivot_tol: float = 1e-11) -> Moduli:
+    """Compliance and moduli of the periodic network of n disks in the cell (L1, L2)."""
+    u, _, _, kept = _unit_responses(b, n, cell, geometric, pivot_tol)
     strains = u[-2:, :]
     s = 0.5 * (strains + strains.T)
     s11, s12 = 0.5 * (s[0, 0] + s[1, 1]), s[0, 1]
@@ -89,6 +97,31 @@ def solve(b: stiffness.Bonds, n: int, cell, geometric: bool = False, pivot_tol: 
         raise MechanismError(f"the compliance is not positive definite (S11 {s11:.3e}, S12 {s12:.3e})")
     return Moduli(compliance=sym, stiffness=np.linalg.inv(sym), bulk=1 / (2 * (s11 + s12)), shear=1 / (2 * (s11 - s12)),
                   n_kept=len(kept), strains=strains)
+
+
+def pressure_step_energies(b: stiffness.Bonds, n: int, cell, geometric: bool = False, pivot_tol: float = 1e-11):
+    """Elastic energy of each bond in the response to an isotropic pressure increment (Fig. 24).
+
+    Returns (energies (M,), zero for eliminated bonds; force increments (M, 3): Delta N, Delta T, Delta Gamma)
+    for a unit pressure increment (Delta sigma_1 = Delta sigma_2 = -1, tension positive)."""
+    u, bonds, inside, _ = _unit_responses(b, n, cell, geometric, pivot_tol)
+    bn, bt, br, _ = stiffness.deformation_rows(bonds, n, periodic=True)
+    x = -(u[:, 0] + u[:, 1])
+    dn, dt, dr = bn @ x, bt @ x, br @ x
+    energy = np.zeros(len(b.ids))
+    energy[inside] = 0.5 * (bonds.kn * dn**2 + bonds.kt * dt**2 + bonds.kr * dr**2)
+    forces = np.zeros((len(b.ids), 3))
+    forces[inside] = np.column_stack([-bonds.kn * dn, -bonds.kt * dt, -bonds.kr * dr])
+    return energy, forces
+
+
+def carrying_fraction(energies, share: float = 0.95) -> float:
+    """Smallest fraction of the bonds that holds `share` of the elastic energy (Fig. 24: 46% loose with RR,
+    about 65% dense, 68-70% cohesionless); bonds without energy (eliminated) do not count."""
+    e = np.sort(np.asarray(energies, float))[::-1]
+    e = e[e > 0]
+    k = int(np.searchsorted(np.cumsum(e), share * e.sum())) + 1
+    return k / len(e)
 
 
 def of_state(state, kn: float, kt: float, kr: float, f0: float = 1.0, d0: float = 1e-3, geometric: bool = False) -> Moduli:

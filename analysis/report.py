@@ -28,6 +28,7 @@ import consolidation  # noqa: E402
 import coordination  # noqa: E402
 import forces  # noqa: E402
 import network  # noqa: E402
+import report_elastic as elastic  # noqa: E402
 import report_structure as structure  # noqa: E402
 import state as state_file  # noqa: E402
 from samples import expected_stages, load_samples  # noqa: E402
@@ -316,6 +317,18 @@ def build(results: Path, out: Path) -> Path:
         parts += ["## Contact changes within that step (Fig. 28)", "",
                   f"![contact history]({hist})" if hist else "missing (no recorded stage yet)", "",
                   "## Displacement field, affine part removed (Fig. 27)", "", *structure.figure_displacement(df, out), ""]
+        tabs = elastic.tables(df)
+        mod = elastic.figure_moduli(tabs, df, out)
+        z_fig, z_text = elastic.figure_eq17(tabs, df, out)
+        kr_fig = elastic.figure_kr(tabs, out)
+        parts += ["## Elastic moduli from the stiffness matrix (section V B, Figs. 21-24, 26)", "",
+                  "B and G from K U = F (Eq. 6) on each state, floppy modes eliminated (analysis/moduli.py); the geometric "
+                  "(prestress) term left out, as in the paper, its effect on B given in the last column but one. "
+                  "Moduli in units of K_N.", "",
+                  f"![moduli]({mod})" if mod else "missing (no state with pressure yet)", "",
+                  f"![moduli against z*]({z_fig})" if z_fig else "", z_text, "",
+                  f"![moduli against K_R]({kr_fig})" if kr_fig else "Fig. 26 (several K_R): missing (no mu_R/a = 0.05 sample yet)", "",
+                  *elastic.table(tabs, df), ""]
         for title, name in (("Coordination numbers (Fig. 17)", figure_coordination(df, out)),
                             ("Normal force distributions (Fig. 18)", figure_force_pdf(df, out))):
             parts += [f"## {title}", "", f"![{title}]({name})" if name else "missing (no state at these pressures yet)", ""]

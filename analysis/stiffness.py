@@ -53,7 +53,7 @@ def bonds_of(state, kn: float, kt: float, kr: float, f0: float = 1.0, d0: float 
                  kn=np.where(c, kn, -f0 / d0), kt=np.where(c, kt, 0.0), kr=np.where(c, kr, 0.0), fn=state.fn)
 
 
-def _rows(b: Bonds, n_disks: int, periodic: bool):
+def deformation_rows(b: Bonds, n_disks: int, periodic: bool):
     """The sparse matrices B_n, B_t, B_r (M x ndof) of delta.n, delta.t and theta_j - theta_i."""
     m = len(b.ids)
     ndof = 3 * n_disks + (2 if periodic else 0)
@@ -86,7 +86,7 @@ def _rows(b: Bonds, n_disks: int, periodic: bool):
 
 def assemble(b: Bonds, n_disks: int, periodic: bool = True, geometric: bool = False) -> sp.csr_matrix:
     """K (ndof x ndof, symmetric, sparse): sum of k B^T B over the bonds' three springs."""
-    bn, bt, br, bt_translation = _rows(b, n_disks, periodic)
+    bn, bt, br, bt_translation = deformation_rows(b, n_disks, periodic)
     k = bn.T @ sp.diags(b.kn) @ bn + bt.T @ sp.diags(b.kt) @ bt + br.T @ sp.diags(b.kr) @ br
     if geometric:
         length = np.hypot(b.branch[:, 0], b.branch[:, 1])

@@ -110,3 +110,17 @@ def test_straight_chains_have_the_compliances_summed_over_their_contacts(n):
     assert cr == pytest.approx((n - 1) / kr, rel=1e-9)
     assert ct == pytest.approx((n - 1) / kt + n * (n - 1) * (n - 2) * r**2 / (3 * kr), rel=1e-9)
     assert abs(c_tr) < 1e-9 * cr and abs(c_rt) < 1e-9 * cr
+
+
+def test_the_energy_of_a_pressure_step_is_clapeyrons_and_shared_equally_by_a_lattice():
+    """Sum of the bond energies = A / (2 B) for a unit pressure step (Clapeyron); every bond of the lattice
+    takes the same share, so 95% of the energy needs 95% of the bonds (Fig. 24's measure)."""
+    b, pos, cell = triangular_bonds(kt=0.5e5)
+    m = moduli.solve(b, len(pos), cell)
+    energy, forces = moduli.pressure_step_energies(b, len(pos), cell)
+    assert energy.sum() == pytest.approx(cell[0] * cell[1] / (2 * m.bulk), rel=1e-9)
+    assert np.allclose(energy, energy[0], rtol=1e-8)
+    assert moduli.carrying_fraction(energy) == pytest.approx(np.ceil(0.95 * len(energy)) / len(energy))
+    # the normal force increments balance the pressure step: Delta P = (1 / 2A) sum Delta N l (Eq. 2)
+    assert (forces[:, 0] * 1.0).sum() / (2 * cell[0] * cell[1]) == pytest.approx(1.0, rel=1e-9)
+    assert moduli.carrying_fraction([1.0, 1.0, 18.0, 0.0]) == pytest.approx(2 / 3)  # 19 of 20 needs the 18 and a 1; the 0 does not count

@@ -43,3 +43,7 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
     assert (out / "displacement_t2RR.png").is_file() and (out / "contact_history.png").is_file()
     assert "rms non-affine 0.0000 a; contacts maintained 94.4 %" in text  # a homogeneous compression is all affine
     assert "| 04-load-p0.03162 | 4.000 | 0.000 | 0.000 | 0.000 | 4.000 | 0.000 | 1.000 |" in text  # square lattice, equal forces: Z2 = 1
+    # the square lattice's moduli (normal and tangential springs along the axes): B = G = K_N / 2
+    assert "| t2RR | 04-load-p0.03162 | P* = 0.03162 | 0.0001 | 5.000e-01 | 5.000e-01 |" in text
+    assert (out / "moduli.png").is_file()
+    assert (folder / "moduli.csv").is_file()

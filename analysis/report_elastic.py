@@ -1,0 +1,145 @@
+"""The report's section on elastic moduli (section V B, Figs. 21-24, 26), from each sample's moduli.csv
+(moduli_table.py).  Moduli in units of K_N (2D moduli and K_N are both forces per length)."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import moduli_table  # noqa: E402
+
+
+def tables(df: pd.DataFrame) -> dict:
+    """{sample: moduli table} for every sample with states, updated from its state files."""
+    out = {}
+    for sample, g in df.groupby("sample"):
+        t = moduli_table.update(g.folder.iloc[0])
+        if len(t):
+            t["kind"], t["rr"], t["mur_over_a"] = g.kind.iloc[0], g.rr.iloc[0], g.mur_over_a.iloc[0]
+            out[sample] = t
+    return out
+
+
+def figure_moduli(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
+    """B/K_N and G/K_N against pressure, with the Voigt and Reuss bulk estimates (Figs. 21-22)."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    drawn = False
+    for sample, t in tabs.items():
+        law_kr = law_kr_of(df, sample)
+        t = t[np.isclose(t.kr_over_kn_a2, law_kr) & t.bulk.notna() & (t.pressure > 0)]
+        if t.empty:
+            continue
+        cohesive = t.kind.iloc[0] != "cohesionless"
+        ax = axes[0 if cohesive else 1]
+        p = t.p_star if cohesive else t.p_over_kn
+        load = t.branch != "unload"
+        line, = ax.loglog(p[load], t.bulk[load], "o-", ms=4, label=f"{sample} B")
+        ax.loglog(p[load], t.shear[load], "s-", ms=4, color=line.get_color(), mfc="none", label=f"{sample} G")
+        ax.loglog(p[load], t.b_voigt[load], ":", color=line.get_color(), lw=1, label=f"{sample} B^V (Eq. 14)")
+        ax.loglog(p[load], t.b_reuss[load], "--", color=line.get_color(), lw=1, label=f"{sample} B^R (Eq. 16)")
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    for ax, xlabel, title in zip(axes, ("P*", "P / K_N"), ("cohesive samples (loading)", "cohesionless samples (loading)")):
+        ax.set_xlabel(xlabel)
+        ax.set_ylabel("modulus / K_N")
+        ax.set_title(title, fontsize=9)
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=6)
+        else:
+            ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
+    fig.tight_layout()
+    path = out / "moduli.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def law_kr_of(df: pd.DataFrame, sample: str) -> float:
+    folder = Path(df[df["sample"] == sample].folder.iloc[0])
+    law = json.loads((folder / "parameters.json").read_text())["law"]
+    return law["kr_over_kn_a2"] if law["mur_over_a"] > 0 else 0.0
+
+
+def table(tabs: dict, df: pd.DataFrame) -> list[str]:
+    lines = ["| sample | stage | pressure | K_R / (K_N a^2) | B / K_N | G / K_N | B^V / K_N | B^R / K_N | Z2 | contacts with 95% of the energy | B change with geometric term | solve [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for sample, t in tabs.items():
+        for _, r in t.iterrows():
+            p = f"P/K_N = {r.p_over_kn:.4g}" if r.kind == "cohesionless" else f"P* = {r.p_star:.4g}"
+            if isinstance(r.mechanism, str) and r.mechanism:
+                lines.append(f"| {sample} | {r.stage} | {p} | {r.kr_over_kn_a2:g} | mechanism: {r.mechanism} | | | | | | | {r.solve_s:.2f} |")
+                continue
+            lines.append(f"| {sample} | {r.stage} | {p} | {r.kr_over_kn_a2:g} | {r.bulk:.3e} | {r.shear:.3e} | {r.b_voigt:.3e} | {r.b_reuss:.3e} | "
+                         f"{r.z2:.3g} | {100 * r.carrying_95:.0f} % | {r.geometric_rel:+.1e} | {r.solve_s:.2f} |")
+    return lines
+
+
+def figure_eq17(tabs: dict, df: pd.DataFrame, out: Path) -> tuple[str | None, str]:
+    """G* = G / (K_N Phi (1 - x0)) against z* without RR (Eq. 17, Fig. 23): the linear fit over the
+    cohesionless states should vanish near z* = 3; cohesive states (G and B) drawn beside them."""
+    free, cohesive = [], []
+    for sample, t in tabs.items():
+        t = t[(t.kr_over_kn_a2 == 0) & t.shear.notna() & (t.pressure > 0)]
+        for _, r in t.iterrows():
+            scale = r.phi * (1 - r.x0)
+            (free if r.kind == "cohesionless" else cohesive).append((r.z_star, r.shear / scale, r.bulk / scale))
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    text = "missing (fewer than three cohesionless states without RR)"
+    if free:
+        z, g, _ = zip(*free)
+        ax.plot(z, g, "ko", ms=4, mfc="none", label="cohesionless G*")
+        if len(free) >= 3:
+            slope, intercept = np.polyfit(z, g, 1)
+            x = np.linspace(min(min(z), -intercept / slope), max(z), 50)
+            ax.plot(x, slope * x + intercept, "k--", lw=1, label=f"linear fit: zero at z* = {-intercept / slope:.2f}")
+            text = f"Linear fit over {len(free)} cohesionless states without RR: G* vanishes at z* = {-intercept / slope:.3f} (paper: near 3)."
+    if cohesive:
+        z, g, b = zip(*cohesive)
+        ax.plot(z, g, "rx", ms=5, label="cohesive G*")
+        ax.plot(z, b, "r*", ms=5, label="cohesive B / (K_N Phi (1 - x0))")
+    if not free and not cohesive:
+        plt.close(fig)
+        return None, "missing (no state without RR yet)"
+    ax.set_xlabel("z* (coordination without rattlers)")
+    ax.set_ylabel("modulus / (K_N Phi (1 - x0))")
+    ax.set_yscale("log")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out / "moduli_vs_zstar.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name, text
+
+
+def figure_kr(tabs: dict, out: Path) -> str | None:
+    """Moduli of the same states evaluated with several K_R (Fig. 26: mu_R/a = 0.05, K_R = 1e-2, 1e-3, 1e-4 K_N a^2)."""
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    drawn = False
+    for sample, t in tabs.items():
+        t = t[t.bulk.notna() & (t.pressure > 0)]
+        if t.kr_over_kn_a2.nunique() < 2:
+            continue
+        for kr, g in t.groupby("kr_over_kn_a2"):
+            g = g[g.branch != "unload"]
+            line, = ax.loglog(g.p_star, g.bulk, "o-", ms=4, label=f"{sample} B, K_R = {kr:g} K_N a^2")
+            ax.loglog(g.p_star, g.shear, "s--", ms=4, mfc="none", color=line.get_color(), label=f"{sample} G")
+            drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("P*")
+    ax.set_ylabel("modulus / K_N")
+    ax.legend(fontsize=6)
+    fig.tight_layout()
+    path = out / "moduli_vs_kr.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
