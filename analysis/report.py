@@ -29,6 +29,7 @@ import coordination  # noqa: E402
 import forces  # noqa: E402
 import network  # noqa: E402
 import report_elastic as elastic  # noqa: E402
+import report_geometry as geometry  # noqa: E402
 import report_structure as structure  # noqa: E402
 import state as state_file  # noqa: E402
 from samples import expected_stages, load_samples  # noqa: E402
@@ -317,6 +318,7 @@ def build(results: Path, out: Path) -> Path:
         parts += ["## Contact changes within that step (Fig. 28)", "",
                   f"![contact history]({hist})" if hist else "missing (no recorded stage yet)", "",
                   "## Displacement field, affine part removed (Fig. 27)", "", *structure.figure_displacement(df, out), ""]
+        parts += ["## Geometry: fractal dimension and blob size (section IV, Figs. 15-16, Eq. 12)", "", *geometry.section(df, out), ""]
         tabs = elastic.tables(df)
         mod = elastic.figure_moduli(tabs, df, out)
         z_fig, z_text = elastic.figure_eq17(tabs, df, out)

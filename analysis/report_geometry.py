@@ -1,0 +1,112 @@
+"""The report's section on geometry (section IV, Figs. 15-16, Eq. 12): I(k), d_F, xi and xi' per state."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import pores  # noqa: E402
+import scattering  # noqa: E402
+import state as state_file  # noqa: E402
+
+#: the pressures of Fig. 15 (and P* = 0)
+FIG15_PRESSURES = (0.0, 0.01, 0.1778, 1.0)
+
+
+def measure(df: pd.DataFrame) -> pd.DataFrame:
+    """d_F, xi (Fisher-Burford fit), xi' for every cohesive state (load branch and P = 0)."""
+    rows = []
+    for _, r in df[(df.kind != "cohesionless") & df.branch.isin(["load", "prep"]) & (df.stage != "prep-aggregated")].iterrows():
+        path = Path(r.folder) / "states" / f"{r.stage}.npz"
+        if not path.is_file():
+            continue
+        s = state_file.load(path)
+        sc = scattering.of_state(s)
+        po = pores.of_state(s)
+        rows.append(dict(sample=r["sample"], kind=r.kind, rr=r.rr, stage=r.stage, p_star=r.p_star, phi=r.phi, d_f_slope=sc.get("d_f_slope", np.nan), d_f_fit=sc.get("d_f", np.nan),
+                         xi=sc.get("xi", np.nan), xi_err=sc.get("xi_err", np.nan), note=sc.get("error", ""), xi_prime=po["xi_prime"],
+                         pores=po["pores"], spanning=po["spanning"], k=sc["k"], i=sc["i"]))
+    return pd.DataFrame(rows)
+
+
+def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
+    """I(k) at the pressures of Fig. 15, averaged over the type 2 samples with RR that have them."""
+    g = g[(g.kind == "type2") & g.rr]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    drawn = False
+    for p in FIG15_PRESSURES:
+        sel = g[(g.p_star == 0) if p == 0 else ((g.p_star / p - 1).abs() < 2e-3)]
+        if sel.empty:
+            continue
+        k = sel.k.iloc[0]
+        same = [i for kk, i in zip(sel.k, sel.i) if len(kk) == len(k) and np.allclose(kk, k)]
+        ax.loglog(k, np.mean(same, axis=0), "o-", ms=3, label=f"P* = {p:g} ({len(same)} state(s))")
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.axvline(2 * np.pi, color="0.6", lw=0.8, ls=":")
+    ax.text(2 * np.pi, ax.get_ylim()[0], " 2 pi / a", fontsize=7, color="0.4")
+    ax.set_xlabel("k [1 / a]")
+    ax.set_ylabel("I(k) = |chi(k)|^2 / A  [a^2]")
+    ax.set_title("type 2 samples with RR", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out / "scattering.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
+    """xi' against P* (Fig. 16) and xi against Phi (Eq. 12)."""
+    if g.empty:
+        return None
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for sample, h in g.groupby("sample"):
+        pos = h[h.p_star > 0]
+        axes[0].semilogx(pos.p_star, pos.xi_prime, "o-", ms=4, label=f"{sample} xi'")
+        ok = h.xi.notna()
+        axes[1].loglog(h.phi[ok], h.xi[ok], "s", ms=4, label=f"{sample} xi")
+        axes[1].loglog(h.phi, h.xi_prime, "o", ms=4, mfc="none", label=f"{sample} xi'")
+    axes[0].set_xlabel("P*")
+    axes[0].set_ylabel("xi' (pores' mass-averaged radius of gyration) [a]")
+    axes[1].set_xlabel("Phi")
+    axes[1].set_ylabel("blob size [a]")
+    axes[1].set_title("Eq. 12: xi ~ Phi^(-1/(2 - d_F))", fontsize=9)
+    for ax in axes:
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out / "blob_size.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def table(g: pd.DataFrame) -> list[str]:
+    lines = ["| sample | stage | P* | Phi | d_F (slope 2 pi/xi to 2 pi/a) | d_F (fit) | xi [a] | xi' [a] | pores (spanning) |", "|---|---|---|---|---|---|---|---|---|"]
+    for _, r in g.iterrows():
+        if r.note:
+            lines.append(f"| {r['sample']} | {r.stage} | {r.p_star:.4g} | {r.phi:.4f} | {r.note} | | | {r.xi_prime:.2f} | {r.pores} ({r.spanning}) |")
+        else:
+            lines.append(f"| {r['sample']} | {r.stage} | {r.p_star:.4g} | {r.phi:.4f} | {r.d_f_slope:.2f} | {r.d_f_fit:.2f} | {r.xi:.1f} +- {r.xi_err:.1f} | "
+                         f"{r.xi_prime:.2f} | {r.pores} ({r.spanning}) |")
+    return lines
+
+
+def section(df: pd.DataFrame, out: Path) -> list[str]:
+    g = measure(df)
+    if g.empty:
+        return ["missing (no cohesive state yet)"]
+    a, b = figure_intensity(g, out), figure_blob(g, out)
+    return ["I(k) of the indicator field on a grid of a/20 (analysis/scattering.py); d_F from the slope between 2 pi / xi and 2 pi / a, "
+            "xi from the fit I0 [1 + (k xi / 2 pi)^2]^(-d_F / 2) (the Fisher-Burford form; the paper's fit function, from its paper I, "
+            "is not given, so xi is comparable in trend, not in value); xi' the area-weighted radius of gyration of the pores, "
+            "disks grown by one grid spacing so that pores close at contacts (analysis/pores.py). "
+            "Paper (with RR): d_F = 1.52, xi = 9.3 +- 0.4 at P* = 0 and 5.1 +- 0.2 at P* = 0.01 (averages over samples).", "",
+            f"![I(k)]({a})" if a else "", "", f"![blob size]({b})" if b else "", "", *table(g)]

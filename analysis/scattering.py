@@ -1,0 +1,108 @@
+"""Density correlations of a packing: the scattering intensity I(k) (section IV, Fig. 15, Eq. 12).
+
+The indicator field chi(r) (1 inside disks, 0 outside) is sampled on a periodic grid of
+spacing h (pixel centres), Fourier transformed, chi_hat(k) = sum chi(r) exp(-i k.r) h^2,
+and I(k) = |chi_hat(k)|^2 / A, A = L1 L2 the cell area, averaged over the wave vectors
+k = 2 pi (n1 / L1, n2 / L2) in logarithmic bins of |k| (k = 0 left out).
+
+Fractal range: I(k) ~ k^-d_F for a << 2 pi / k << xi, a plateau below 2 pi / xi.  Here d_F
+is the slope of log I against log k between k_lo = 2 pi / xi and the grain scale
+k_hi = 2 pi / a, and xi comes from the crossover of the fit function
+    I(k) = I0 [1 + (k xi / (2 pi))^2]^(-d_F / 2)      (Fisher-Burford form),
+fitted over k < k_hi; both are returned.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import curve_fit
+
+
+def grid_shape(cell, spacing: float) -> tuple[int, int]:
+    return int(round(cell[0] / spacing)), int(round(cell[1] / spacing))
+
+
+def indicator(pos, radius, cell, spacing: float, dilation: float = 0.0) -> np.ndarray:
+    """chi on the grid (m1, m2) of pixel centres, periodic; disks grown by `dilation` if asked."""
+    m1, m2 = grid_shape(cell, spacing)
+    h1, h2 = cell[0] / m1, cell[1] / m2
+    chi = np.zeros((m1, m2), dtype=bool)
+    for (x, y), r in zip(pos, radius + dilation):
+        i = np.arange(int(np.floor((x - r) / h1)), int(np.ceil((x + r) / h1)) + 1)
+        j = np.arange(int(np.floor((y - r) / h2)), int(np.ceil((y + r) / h2)) + 1)
+        dx = (i + 0.5) * h1 - x
+        dy = (j + 0.5) * h2 - y
+        inside = dx[:, None] ** 2 + dy[None, :] ** 2 <= r * r
+        ii, jj = np.nonzero(inside)
+        chi[i[ii] % m1, j[jj] % m2] = True
+    return chi
+
+
+def intensity(chi: np.ndarray, cell, bins_per_decade: int = 10):
+    """Radially averaged I(k): (k centres, I, number of wave vectors per bin)."""
+    m1, m2 = chi.shape
+    area = cell[0] * cell[1]
+    pixel = area / (m1 * m2)
+    c = np.fft.fft2(chi.astype(float)) * pixel
+    power = np.abs(c) ** 2 / area
+    k1 = 2 * np.pi * np.fft.fftfreq(m1, d=cell[0] / m1)
+    k2 = 2 * np.pi * np.fft.fftfreq(m2, d=cell[1] / m2)
+    k = np.hypot(k1[:, None], k2[None, :]).ravel()
+    power = power.ravel()
+    keep = k > 0
+    k, power = k[keep], power[keep]
+    edges = np.logspace(np.log10(k.min()) - 1e-9, np.log10(k.max()) + 1e-9, int(np.log10(k.max() / k.min()) * bins_per_decade) + 2)
+    which = np.digitize(k, edges) - 1
+    count = np.bincount(which, minlength=len(edges) - 1)
+    total = np.bincount(which, weights=power, minlength=len(edges) - 1)
+    ksum = np.bincount(which, weights=k, minlength=len(edges) - 1)
+    ok = count > 0
+    return ksum[ok] / count[ok], total[ok] / count[ok], count[ok]
+
+
+def slope(k, i, k_lo: float, k_hi: float) -> float:
+    """-d log I / d log k between k_lo and k_hi (least squares): d_F in a fractal range."""
+    sel = (k >= k_lo) & (k <= k_hi)
+    if sel.sum() < 3:
+        raise ValueError(f"fewer than three k bins between {k_lo:.3g} and {k_hi:.3g}")
+    return float(-np.polyfit(np.log(k[sel]), np.log(i[sel]), 1)[0])
+
+
+def fisher_burford(k, i0, xi, d_f):
+    return i0 * (1 + (k * xi / (2 * np.pi)) ** 2) ** (-d_f / 2)
+
+
+def fit_crossover(k, i, k_hi: float, guess_xi: float = 5.0) -> dict:
+    """xi, d_F and I0 of the Fisher-Burford form fitted on log I for k <= k_hi."""
+    sel = k <= k_hi
+    popt, pcov = curve_fit(lambda q, li0, lxi, d: np.log(fisher_burford(q, np.exp(li0), np.exp(lxi), d)), k[sel], np.log(i[sel]),
+                           p0=(np.log(i[sel][0]), np.log(guess_xi), 1.5), maxfev=20000)
+    err = np.sqrt(np.diag(pcov))
+    return dict(i0=float(np.exp(popt[0])), xi=float(np.exp(popt[1])), d_f=float(popt[2]), xi_err=float(np.exp(popt[1]) * err[1]),
+                d_f_err=float(err[2]))
+
+
+def box_counting(chi: np.ndarray, sizes) -> float:
+    """Box-counting dimension of the set chi (an independent estimate of d_F for validation):
+    minus the slope of log(number of occupied boxes) against log(box size in pixels)."""
+    counts = []
+    for s in sizes:
+        m1, m2 = chi.shape[0] // s * s, chi.shape[1] // s * s
+        counts.append(chi[:m1, :m2].reshape(m1 // s, s, m2 // s, s).any(axis=(1, 3)).sum())
+    return float(-np.polyfit(np.log(sizes), np.log(counts), 1)[0])
+
+
+def of_state(state, spacing: float = 0.05, grain: float = 1.0) -> dict:
+    """I(k) of a state, the crossover fit, and d_F from the slope between 2 pi / xi and 2 pi / grain."""
+    chi = indicator(state.pos, state.radius, state.cell, spacing)
+    k, i, n = intensity(chi, state.cell)
+    out = dict(k=k, i=i, n=n)
+    k_hi = 2 * np.pi / grain
+    try:
+        fit = fit_crossover(k, i, k_hi)
+        if not (0.5 < fit["d_f"] < 2.5 and fit["xi"] < 0.5 * min(state.cell)):
+            raise ValueError(f"no fractal range (fit: d_F = {fit['d_f']:.2f}, xi = {fit['xi']:.3g} a)")
+        out.update(fit)
+        out["d_f_slope"] = slope(k, i, 2 * np.pi / fit["xi"], k_hi)
+    except (RuntimeError, ValueError) as e:
+        out["error"] = str(e)
+    return out

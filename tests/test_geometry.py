@@ -1,0 +1,75 @@
+"""Geometry of packings (section IV): I(k), d_F and xi; pores and xi'.  Validated on random Sierpinski-type
+fractals of exact dimension, a homogeneous hard-disk fluid, and hand-built pores."""
+import sys
+
+import numpy as np
+import pytest
+
+import pores
+import scattering
+from conftest import ROOT
+from state import State
+
+sys.path.insert(0, str(ROOT / "yade-scripts"))
+import fluid  # noqa: E402  (plain numpy)
+
+
+def random_fractal(level, keep, rng):
+    """Each occupied pixel becomes a 3 x 3 block with `keep` of its 9 sub-squares occupied, at random:
+    exact dimension ln(keep) / ln 3 (keep = 8: a random Sierpinski carpet, ln 8 / ln 3)."""
+    c = np.ones((1, 1), bool)
+    for _ in range(level):
+        n = c.shape[0]
+        blocks = (rng.random((n, n, 9)).argsort(axis=2) < keep).reshape(n, n, 3, 3).transpose(0, 2, 1, 3).reshape(3 * n, 3 * n)
+        c = np.repeat(np.repeat(c, 3, 0), 3, 1) & blocks
+    return c
+
+
+@pytest.mark.parametrize("keep", [8, 5])
+def test_the_scattering_slope_gives_the_dimension_of_a_random_fractal(keep):
+    rng = np.random.default_rng(keep)
+    chis = [random_fractal(6, keep, rng) for _ in range(6)]
+    size = chis[0].shape[0]  # 729 pixels of unit size
+    k, _, _ = scattering.intensity(chis[0], (size, size), bins_per_decade=8)
+    i = np.mean([scattering.intensity(c, (size, size), bins_per_decade=8)[1] for c in chis], axis=0)
+    exact = np.log(keep) / np.log(3)
+    assert scattering.slope(k, i, 2 * np.pi / 243, 2 * np.pi / 9) == pytest.approx(exact, abs=0.05)
+    # the box-counting dimension, measured independently, on boxes of 3^j pixels
+    assert scattering.box_counting(chis[0], [3, 9, 27, 81]) == pytest.approx(exact, abs=0.02)
+
+
+def test_a_homogeneous_fluid_scatters_flat_at_small_k_and_the_grid_does_not_matter():
+    f = fluid.hard_disk_fluid(1400, 0.36, np.random.default_rng(4))
+    cell = np.asarray(f.box, float)
+    k, i, _ = scattering.intensity(scattering.indicator(f.positions, f.radii, cell, 0.1), cell)
+    small = k < 2 * np.pi / 5  # wavelengths beyond five grains
+    assert abs(scattering.slope(k, i, k[small].min(), k[small].max())) < 0.35
+    # the default grid (a / 20) against one twice as fine, at the k used for d_F and xi (below 2 pi / a)
+    k1, i1, _ = scattering.intensity(scattering.indicator(f.positions, f.radii, cell, 0.05), cell)
+    k2, i2, _ = scattering.intensity(scattering.indicator(f.positions, f.radii, cell, 0.025), cell)
+    used = k1 < 2 * np.pi
+    assert np.allclose(i2[: used.sum()], i1[used], rtol=0.05)
+
+
+def test_pores_are_closed_at_contacts_and_narrow_gaps_and_their_radii_of_gyration_exact():
+    # a ring of 16 disks with gaps of 0.15 a around a central void, in a cell that leaves an outer void
+    n, r, gap = 16, 0.5, 0.15
+    ring = (2 * r + gap) / (2 * np.sin(np.pi / n))
+    ang = 2 * np.pi * np.arange(n) / n
+    cell = np.array([12.0, 12.0])
+    pos = cell / 2 + ring * np.column_stack([np.cos(ang), np.sin(ang)])
+    s = State(dict(pos=pos, radius=np.full(n, r), cell=cell), {})
+    assert pores.of_state(s, spacing=0.025, dilation=0.0)["pores"] == 1  # the void leaks through the gaps
+    closed = pores.of_state(s, spacing=0.025, dilation=0.1)  # closes gaps below 0.2 a
+    assert closed["pores"] == 2 and closed["spanning"] == 1  # the inner pore, and the outer void wrapping the cell
+    inner_rg = closed["xi_prime"]
+    assert inner_rg == pytest.approx((ring - r - 0.1) / np.sqrt(2), rel=0.05)  # about a disk's: R / sqrt 2
+    # square pores of side 5 and 7 pixels, one across the periodic boundary: Rg^2 = (s^2 - 1) / 6 pixels^2
+    void = np.zeros((40, 30), bool)
+    void[10:15, 10:15] = True
+    void[-3:, 20:27] = void[:4, 20:27] = True
+    labels, count = pores.periodic_labels(void)
+    area, rg = pores.gyration(labels, count, (0.5, 0.5))
+    assert count == 2
+    assert sorted(area) == [25 * 0.25, 49 * 0.25]
+    assert sorted(rg) == pytest.approx([0.5 * np.sqrt(24 / 6), 0.5 * np.sqrt(48 / 6)])
