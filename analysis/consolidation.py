@@ -108,3 +108,14 @@ def bootstrap_eq11(curves, p0: float, n_resamples: int = 200, seed: int = 0, gue
     keys = ("lam", "alpha", "p1", "phi0", "phi_max")
     spread = {k: float(np.std([getattr(d, k) for d in draws], ddof=1)) for k in keys}
     return dict(fit=best, errors=spread, resamples=len(draws))
+
+
+def fit_eq9(p, phi, p0: float) -> dict:
+    """Eq. 9 (regime II) by least squares of 1/Phi on ln(P*/P0*): lambda and Phi0 with one standard error."""
+    x = np.log(np.asarray(p, dtype=float) / p0)
+    y = 1.0 / np.asarray(phi, dtype=float)
+    if len(x) < 3:
+        raise ValueError("Eq. 9 needs at least three points")
+    (slope, intercept), cov = np.polyfit(x, y, 1, cov=True)
+    err = np.sqrt(np.diag(cov))
+    return dict(lam=float(-slope), phi0=float(1 / intercept), lam_err=float(err[0]), phi0_err=float(err[1] / intercept**2))

@@ -255,10 +255,45 @@ def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
     return path.name
 
 
+def eq9_cell(pts: pd.DataFrame, p0: float) -> str:
+    regime2 = pts[pts.p_star <= 0.1 * (1 + 1e-3)]
+    if len(regime2) < 3:
+        return "missing (fewer than 3 points)"
+    f = consolidation.fit_eq9(regime2.p_star.values, regime2.phi.values, p0)
+    return f"{f['lam']:.3f} +- {f['lam_err']:.3f}"
+
+
+def figure_force_wing(df: pd.DataFrame, out: Path) -> str | None:
+    """Positive wing of P(N / (a P)) at P* >= 1, compressive forces in units of the pressure's force a P (Fig. 19)."""
+    sel = df[(df.kind != "cohesionless") & (df.branch == "load") & (df.p_star >= 1 - 1e-3)]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    drawn = False
+    for p, rows in sel.groupby(sel.p_star.round(3)):
+        values = [state_file.load(path).fn for path in (Path(r.folder) / "states" / f"{r.stage}.npz" for _, r in rows.iterrows()) if path.is_file()]
+        if not values:
+            continue
+        x = np.concatenate(values) / p
+        pos = x[x > 0]
+        c, h = forces.pdf(x, np.linspace(0, max(pos.max(), 1e-9), 41))
+        ax.semilogy(c, np.where(h > 0, h, np.nan), "o-", ms=3, label=f"P* = {p:g} ({len(values)} state(s))")
+        drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    ax.set_xlabel("N / (a P)")
+    ax.set_ylabel("P(N / (a P)), N > 0")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out / "force_pdf_scaled.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
 def table_iii(df: pd.DataFrame) -> str:
     """Eq. 11 fitted to each type 2 sample's loading branch from the paper's P0* on (Table III)."""
-    lines = ["| sample | mu_R/a | points | lambda | alpha | P1* | Phi0 | Phi_max | paper lambda | paper alpha | paper P1* | paper Phi_max |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| sample | mu_R/a | points | lambda | alpha | P1* | Phi0 | Phi_max | lambda of Eq. 9 (P0* to 0.1) | paper lambda | paper alpha | paper P1* | paper Phi_max |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     loads = df[(df.kind == "type2") & (df.branch == "load")] if len(df) else df
     for mur in (0.0, 0.005, 0.5):
         case = f"mu_R/a={mur:g}"
@@ -266,26 +301,26 @@ def table_iii(df: pd.DataFrame) -> str:
         refs = " | ".join(f"{v:.3g}" + (f" +- {e:.2g}" if e else "") for v, e in (paper(q, case) for q in ("lambda", "alpha", "P1*", "Phi_max")))
         samples = loads[loads.mur_over_a == mur].groupby("sample") if len(loads) else []
         if not len(samples):
-            lines.append(f"| missing | {mur:g} | 0 | missing | missing | missing | missing | missing | {refs} |")
+            lines.append(f"| missing | {mur:g} | 0 | missing | missing | missing | missing | missing | missing | {refs} |")
         curves = []
         for sample, g in samples:
             pts = g[g.p_star >= p0 * (1 - 1e-3)]
             if len(pts) >= 8:
                 curves.append((pts.p_star.values, pts.phi.values))
             if len(pts) < 8:
-                lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (fewer than 8 loading states above P0* = {p0:g}) | | | | | {refs} |")
+                lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (fewer than 8 loading states above P0* = {p0:g}) | | | | | | {refs} |")
                 continue
             f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
             e = f.errors
             lines.append(f"| {sample} | {mur:g} | {len(pts)} | {f.lam:.3f} +- {e['lam']:.3f} | {f.alpha:.2f} +- {e['alpha']:.2f} | "
-                         f"{f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.3f} | {f.phi_max:.4f} | {refs} |")
+                         f"{f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.3f} | {f.phi_max:.4f} | {eq9_cell(pts, p0)} | {refs} |")
         same = [c for c in curves if len(c[0]) == len(curves[0][0]) and np.allclose(c[0], curves[0][0], rtol=1e-6)] if curves else []
         if len(same) >= 2:
             b = consolidation.bootstrap_eq11(same, p0)
             f, e = b["fit"], b["errors"]
             lines.append(f"| mean of {len(same)} samples (bootstrap, {b['resamples']} resamples) | {mur:g} | {len(same[0][0])} | {f.lam:.3f} +- {e['lam']:.3f} | "
                          f"{f.alpha:.2f} +- {e['alpha']:.2f} | {f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.4f} +- {e['phi0']:.4f} | "
-                         f"{f.phi_max:.4f} +- {e['phi_max']:.4f} | {refs} |")
+                         f"{f.phi_max:.4f} +- {e['phi_max']:.4f} | | {refs} |")
     return "\n".join(lines)
 
 
@@ -331,8 +366,12 @@ def build(results: Path, out: Path) -> Path:
                   f"![moduli against z*]({z_fig})" if z_fig else "", z_text, "",
                   f"![moduli against K_R]({kr_fig})" if kr_fig else "Fig. 26 (several K_R): missing (no mu_R/a = 0.05 sample yet)", "",
                   *elastic.table(tabs, df), ""]
+        eq7 = elastic.figure_eq7(tabs, df, out)
+        parts += ["### Eq. 7: linear elasticity about reference states (Figs. 1, 14)", "",
+                  f"![Eq. 7]({eq7})" if eq7 else "missing (no unloaded sample yet)", ""]
         for title, name in (("Coordination numbers (Fig. 17)", figure_coordination(df, out)),
-                            ("Normal force distributions (Fig. 18)", figure_force_pdf(df, out))):
+                            ("Normal force distributions (Fig. 18)", figure_force_pdf(df, out)),
+                            ("Normal forces in units of a P at large P* (Fig. 19)", figure_force_wing(df, out))):
             parts += [f"## {title}", "", f"![{title}]({name})" if name else "missing (no state at these pressures yet)", ""]
         parts += ["## Force networks (as Figs. 2-4)", "", *network_pictures(df, out), "",
                   "## Stages of each sample", ""]

@@ -143,3 +143,42 @@ def figure_kr(tabs: dict, out: Path) -> str | None:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path.name
+
+
+def figure_eq7(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
+    """Eq. 7 about reference states, with their bulk moduli from the stiffness matrix: the cohesionless cycle
+    from its lowest and highest pressure states (Fig. 1), the unloading of consolidated samples from the top
+    and final states (Fig. 14).  Pressures as P / K_N, moduli as B / K_N."""
+    import consolidation
+
+    panels = []
+    for sample, t in tabs.items():
+        g = df[df["sample"] == sample]
+        unload = g[g.branch == "unload"]
+        if unload.empty:
+            continue
+        t = t[np.isclose(t.kr_over_kn_a2, law_kr_of(df, sample))].set_index("stage")
+        top = g[g.branch == "load"].iloc[-1]
+        last = unload.iloc[-1]
+        refs = [r for r in ((g[g.branch == "load"].iloc[0] if t.kind.iloc[0] == "cohesionless" else last), top) if r.stage in t.index]
+        panels.append((sample, g, [(r, t.loc[r.stage, "bulk"]) for r in refs if np.isfinite(t.loc[r.stage, "bulk"])]))
+    if not panels:
+        return None
+    fig, axes = plt.subplots(1, len(panels), figsize=(5.5 * len(panels), 4.2), squeeze=False)
+    for ax, (sample, g, refs) in zip(axes[0], panels):
+        branch = g[g.branch.isin(["load", "unload"])]
+        low = branch.p_over_kn.min()
+        for b, style in (("load", "o-"), ("unload", "s--")):
+            h = branch[branch.branch == b]
+            ax.semilogx(h.p_over_kn, h.phi, style, ms=4, mfc="none" if b == "unload" else None, label=f"{sample} {b}")
+        p = np.geomspace(low, branch.p_over_kn.max(), 100)
+        for r, bulk in refs:
+            ax.semilogx(p, consolidation.eq7(p, r.phi, r.p_over_kn, bulk), ":", lw=1.2, label=f"Eq. 7 about {r.stage} (B = {bulk:.3g} K_N)")
+        ax.set_xlabel("P / K_N")
+        ax.set_ylabel("Phi")
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    path = out / "eq7_elastic_prediction.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name

@@ -33,3 +33,13 @@ def test_a_fit_to_noisy_synthetic_data_recovers_the_parameters():
     assert fit.alpha == pytest.approx(RR["alpha"], abs=3 * fit.errors["alpha"] + 0.02)
     assert fit.phi0 == pytest.approx(RR["phi0"], abs=0.005)
     assert fit.phi_max == pytest.approx(0.7745, abs=0.003)
+
+
+def test_eq9_fit_recovers_the_plasticity_index_of_a_straight_yield_locus():
+    rng = np.random.default_rng(2)
+    p = 0.0316 * 10 ** (np.arange(6) / 8)
+    phi = 1 / (cons.eq9(p, 0.515, 0.194, 0.0316) + rng.normal(0, 1e-3, p.size))
+    f = cons.fit_eq9(p, phi, 0.0316)
+    assert f["lam"] == pytest.approx(0.194, abs=4 * f["lam_err"])
+    assert f["phi0"] == pytest.approx(0.515, abs=4 * f["phi0_err"])
+    assert f["lam_err"] < 0.02

@@ -30,8 +30,8 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
     a = lattice_state(n_side=6)
     m = len(a.ids)
     b = State(dict(a.arrays, contact=np.arange(m) >= 4, cell=a.cell * 0.99, pos=(a.pos * 0.99) % (a.cell * 0.99)), {})  # 4 of 72 lost
-    stages = {"04-load-p0.03162": a, "05-load-p0.04217": b, "10-load-p0.1778": a, "11-load-p0.2371": b}
-    rows = [summary_row(k, float(k.split("-p")[1]), 0.785) for k in stages]
+    stages = {"04-load-p0.03162": a, "05-load-p0.04217": b, "10-load-p0.1778": a, "11-load-p0.2371": b, "20-load-p1": b, "21-unload-p0.2371": a}
+    rows = [summary_row(k, float(k.split("-p")[1]), 0.785, branch=k.split("-")[1]) for k in stages]
     folder = tmp_path / "series" / "t2RR"
     write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2"), rows, stages)
     np.savez(folder / "states" / "11-load-p0.2371.history.npz", event_record=np.array([0, 0, 1]), event_ids=np.array([[0, 1], [1, 2], [0, 1]]),
@@ -45,5 +45,5 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
     assert "| 04-load-p0.03162 | 4.000 | 0.000 | 0.000 | 0.000 | 4.000 | 0.000 | 1.000 |" in text  # square lattice, equal forces: Z2 = 1
     # the square lattice's moduli (normal and tangential springs along the axes): B = G = K_N / 2
     assert "| t2RR | 04-load-p0.03162 | P* = 0.03162 | 0.0001 | 5.000e-01 | 5.000e-01 |" in text
-    assert (out / "moduli.png").is_file()
+    assert (out / "moduli.png").is_file() and (out / "eq7_elastic_prediction.png").is_file() and (out / "force_pdf_scaled.png").is_file()
     assert (folder / "moduli.csv").is_file()
