@@ -10,6 +10,9 @@
 #                    as many jobs as cores), into results/<table name>/<description>/;
 #                    the table is checked first, and rerunning resumes each row
 #   make report      results/report/report.md (+ PNGs) from whatever runs results/ holds
+#   make bench       speed figures (results/benchmark/benchmark.md): plugin against YADE's linear
+#                    law, N = 1400 / 5600 / 11200, threads, side-by-side runs, LAMMPS if installed
+#                    (apt-get install lammps); needs the cohesionless state of the free-s1 sample
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
 # the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
@@ -25,9 +28,10 @@ STAMP        := .yade/deps.stamp
 PLUGIN_SRC   := $(wildcard custom-law-cpp/*.hpp custom-law-cpp/*.cpp) custom-law-cpp/build-yade.sh custom-law-cpp/fetch-yade-source.sh
 
 SUMMARIES    := $(wildcard results/*/*/summary.csv)
+STATES       := $(wildcard results/*/*/states/*.npz)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report clean-build
+.PHONY: deps yade which-yade run test study report bench clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -50,13 +54,16 @@ study: $(YADE)
 	@mkdir -p $(STUDY)
 	$(YADE_BATCH) --job-threads=1 --log '$(STUDY)/@.log' $(TABLE) yade-scripts/run_sample.py
 
+bench: $(YADE)
+	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/benchmark.py
+
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table
 	$(MAKE) report
 	@echo "report: $(CURDIR)/results/report/report.md"
 
 report: results/report/report.md
-results/report/report.md: $(SUMMARIES) $(ANALYSIS)
+results/report/report.md: $(SUMMARIES) $(STATES) $(ANALYSIS)
 	$(PYTHON) analysis/report.py results results/report
 
 clean-build:

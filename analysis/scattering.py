@@ -61,7 +61,7 @@ def intensity(chi: np.ndarray, cell, bins_per_decade: int = 10):
 
 def slope(k, i, k_lo: float, k_hi: float) -> float:
     """-d log I / d log k between k_lo and k_hi (least squares): d_F in a fractal range."""
-    sel = (k >= k_lo) & (k <= k_hi)
+    sel = (k >= k_lo) & (k <= k_hi) & (i > 0)
     if sel.sum() < 3:
         raise ValueError(f"fewer than three k bins between {k_lo:.3g} and {k_hi:.3g}")
     return float(-np.polyfit(np.log(k[sel]), np.log(i[sel]), 1)[0])
@@ -73,7 +73,9 @@ def fisher_burford(k, i0, xi, d_f):
 
 def fit_crossover(k, i, k_hi: float, guess_xi: float = 5.0) -> dict:
     """xi, d_F and I0 of the Fisher-Burford form fitted on log I for k <= k_hi."""
-    sel = k <= k_hi
+    sel = (k <= k_hi) & (i > 0)
+    if sel.sum() < 4:
+        raise ValueError("fewer than four k bins with intensity below the grain scale")
     popt, pcov = curve_fit(lambda q, li0, lxi, d: np.log(fisher_burford(q, np.exp(li0), np.exp(lxi), d)), k[sel], np.log(i[sel]),
                            p0=(np.log(i[sel][0]), np.log(guess_xi), 1.5), maxfev=20000)
     err = np.sqrt(np.diag(pcov))

@@ -71,9 +71,10 @@ def current_f0() -> float:
     return O.materials[0].f0
 
 
-def set_pressure(p: float, loading: Loading) -> None:
-    """Impose the 2D pressure p on both axes, with the strain-rate limit of that pressure (Eqs. 4-5)."""
-    f0 = current_f0()
+def set_pressure(p: float, loading: Loading, f0: float | None = None) -> None:
+    """Impose the 2D pressure p on both axes, with the strain-rate limit of that pressure (Eqs. 4-5);
+    f0: the adhesion, by default the material's."""
+    f0 = current_f0() if f0 is None else f0
     t = inertial_time(f0, p)
     rate = loading.i_a / t
     m_wall = loading.cell_mass * sum(b.state.mass for b in O.bodies)

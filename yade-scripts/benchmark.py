@@ -1,0 +1,265 @@
+"""Speed of the engine, as ratios measured side by side in one run (issue 6).  Run by yade:
+
+    yade -n -j1 -x yade-scripts/benchmark.py [STATE.npz] [--steps S] [--out FOLDER]     (make bench)
+
+From an equilibrated cohesionless state file (default: the study's free-s1 sample at
+P / K_N = 1e-5), a scene is rebuilt (positions, radii, velocities, cell; contacts are
+re-detected, so tangential forces restart from zero: the cost per step is what is
+measured, not the trajectory) and stepped under PeriTriaxController at the state's
+pressure, as in the study.  Measured, each case alternated with its reference
+three times (medians):
+  - the plugin law against YADE's Law2_ScGeom_FrictPhys_CundallStrack on the same packing;
+  - N, 4 N and 8 N (the state tiled 1, 2 x 2, 4 x 2 times; 1400, 5600, 11200 from the
+    default state): steps and contact updates per second;
+  - one against two OpenMP threads, and two runs side by side against one (subprocesses);
+  - the share of an equilibrium check and of a state export in the time of a check interval;
+  - LAMMPS (Debian's lammps: gran/hooke/history, fix enforce2d) on the same packing at the
+    same time step and stiffness, if its `lmp` is installed.
+Writes FOLDER/benchmark.json and benchmark.md (default results/benchmark).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+
+import numpy as np  # noqa: E402
+from yade import O  # noqa: E402
+from yade.wrapper import (  # noqa: E402
+    Bo1_Sphere_Aabb,
+    ForceResetter,
+    FrictMat,
+    Ig2_Sphere_Sphere_ScGeom,
+    InsertionSortCollider,
+    InteractionLoop,
+    Ip2_FrictMat_FrictMat_FrictPhys,
+    Law2_ScGeom_FrictPhys_CundallStrack,
+    NewtonIntegrator,
+)
+
+import compression  # noqa: E402
+import export  # noqa: E402
+import measure  # noqa: E402
+import scene  # noqa: E402
+from params import ContactLaw, Loading  # noqa: E402
+from preparation import R_MIN  # noqa: E402
+from study import ROOT, git_revision, yade_version  # noqa: E402
+
+DEFAULT_STATE = ROOT / "results" / "series-n1400" / "free-s1" / "states" / "00-load-p1e-05.npz"
+
+
+def load_state(path: Path) -> dict:
+    if not path.is_file():
+        raise SystemExit(f"error: no state file {path} (run the study's free-s1 sample first, or give a cohesionless state)")
+    with np.load(path) as z:
+        s = {k: z[k] for k in ("pos", "radius", "vel", "cell")}
+        s["meta"] = json.loads(str(z["meta"]))
+    if s["meta"]["law"]["cohesive"]:
+        raise SystemExit(f"error: {path} is cohesive; the benchmark compares laws on a cohesionless packing")
+    return s
+
+
+def tiled(s: dict, nx: int, ny: int) -> dict:
+    """The periodic packing repeated nx x ny times (an equilibrium state stays one)."""
+    shifts = [(i * s["cell"][0], j * s["cell"][1]) for i in range(nx) for j in range(ny)]
+    return dict(pos=np.concatenate([s["pos"] + d for d in shifts]), radius=np.tile(s["radius"], nx * ny), vel=np.tile(s["vel"], (nx * ny, 1)),
+                cell=s["cell"] * (nx, ny), meta=s["meta"])
+
+
+def build(s: dict, law_kind: str) -> None:
+    """The scene of state s with the plugin law ('plugin') or YADE's linear law ('builtin')."""
+    law = ContactLaw(**s["meta"]["law"])
+    loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
+    O.reset()
+    scene.periodic_cell(*s["cell"])
+    if law_kind == "plugin":
+        mat = scene.material(law)
+        O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
+    else:
+        # kn = 2 E r1 r2 / (r1 + r2): E = K_N gives K_N / 2 for two disks of diameter a (the cost, not the values, matters)
+        mat = FrictMat(young=law.kn, poisson=law.kt_over_kn, frictionAngle=float(np.arctan(law.mu)), density=1.0)
+        O.materials.append(mat)
+        O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=scene.VERLET_DISTANCE),
+                     InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()]),
+                     compression.controller(loading), NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+    for (x, y), r, (vx, vy) in zip(s["pos"], s["radius"], s["vel"]):
+        b = O.bodies[scene.add_disk(float(x), float(y), float(r), mat)]
+        b.state.vel = (float(vx), float(vy), 0.0)
+    O.dt = law.time_step(loading.dt_safety, R_MIN)
+    compression.set_pressure(s["meta"]["stage"]["pressure"], loading, f0=0.0)
+    compression.advance(50)  # contacts detected, collider warmed up
+
+
+def rate(steps: int) -> tuple[float, float]:
+    """(steps per second, contact updates per second) over `steps` steps."""
+    t = time.perf_counter()
+    compression.advance(steps)
+    dt = time.perf_counter() - t
+    contacts = sum(1 for i in O.interactions if i.isReal)
+    return steps / dt, steps * contacts / dt
+
+
+def alternate(s_a, kind_a, s_b, kind_b, steps: int, rounds: int = 3):
+    a, b = [], []
+    for _ in range(rounds):
+        build(s_a, kind_a)
+        a.append(rate(steps))
+        build(s_b, kind_b)
+        b.append(rate(steps))
+    med = lambda xs, k: statistics.median(x[k] for x in xs)  # noqa: E731
+    return dict(a_steps_s=med(a, 0), a_updates_s=med(a, 1), b_steps_s=med(b, 0), b_updates_s=med(b, 1))
+
+
+def check_and_export_shares(s: dict, loading: Loading) -> dict:
+    build(s, "plugin")
+    interval = max(1, round(loading.check_interval * compression.inertial_time(0.0, s["meta"]["stage"]["pressure"]) / O.dt))
+    t = time.perf_counter()
+    compression.advance(min(interval, 5000))
+    per_step = (time.perf_counter() - t) / min(interval, 5000)
+    t = time.perf_counter()
+    measure.remove_drift()
+    measure.current_residuals(s["meta"]["stage"]["pressure"], 0.0)
+    check = time.perf_counter() - t
+    t = time.perf_counter()
+    export.write("/tmp/benchmark-export.npz")
+    exported = time.perf_counter() - t
+    return dict(check_interval_steps=interval, check_share=check / (check + interval * per_step), export_s=exported,
+                export_share_of_interval=exported / (interval * per_step))
+
+
+def subprocess_rate(state: Path, threads: int, tiles: str, steps: int) -> subprocess.Popen:
+    return subprocess.Popen([str(ROOT / ".yade" / "install" / "bin" / "yade"), "-n", f"-j{threads}", "-x", os.path.abspath(sys.argv[0]), str(state),
+                             "--one", tiles, "--steps", str(steps)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
+                            env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
+
+
+def read_rate(proc: subprocess.Popen) -> float:
+    out, _ = proc.communicate()
+    for line in out.splitlines():
+        if line.startswith("RATE "):
+            return float(line.split()[1])
+    raise RuntimeError("a benchmark subprocess gave no rate")
+
+
+def lammps(s: dict, steps: int, folder: Path) -> dict | None:
+    """Steps per second of LAMMPS on the same packing (gran/hooke/history, 2D), or None without `lmp`."""
+    lmp = shutil.which("lmp") or shutil.which("lmp_serial")
+    if lmp is None:
+        return None
+    law = ContactLaw(**s["meta"]["law"])
+    loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
+    dt = law.time_step(loading.dt_safety, R_MIN)
+    folder.mkdir(parents=True, exist_ok=True)
+    n = len(s["radius"])
+    with open(folder / "lammps.data", "w") as f:
+        f.write(f"disks\n\n{n} atoms\n1 atom types\n0 {s['cell'][0]} xlo xhi\n0 {s['cell'][1]} ylo yhi\n-0.5 0.5 zlo zhi\n\nAtoms # sphere\n\n")
+        for k, ((x, y), r) in enumerate(zip(s["pos"], s["radius"]), start=1):
+            # this LAMMPS sets m = rho 4/3 pi r^3 even in 2D: rho = 3 / (4 r) gives a disk's pi r^2
+            f.write(f"{k} 1 {2 * r} {0.75 / r} {x} {y} 0\n")
+    (folder / "in.bench").write_text(f"""units lj
+dimension 2
+atom_style sphere
+boundary p p p
+read_data lammps.data
+pair_style gran/hooke/history {law.kn} {law.kt_over_kn * law.kn} 0.0 0.0 {law.mu} 0
+pair_coeff * *
+comm_modify vel yes
+neighbor {scene.VERLET_DISTANCE} bin
+neigh_modify delay 0
+fix 1 all nve/sphere disc
+fix 2 all enforce2d
+timestep {dt}
+thermo 100000
+run 100
+run {steps}
+""")
+    out = subprocess.run([lmp, "-in", "in.bench", "-log", "none", "-screen", "lammps.out"], cwd=folder, capture_output=True, text=True)
+    text = (folder / "lammps.out").read_text() if (folder / "lammps.out").is_file() else out.stdout
+    loops = [line for line in text.splitlines() if line.startswith("Loop time of")]
+    if out.returncode != 0 or not loops:
+        return dict(error=(out.stderr or text)[-500:])
+    seconds = float(loops[-1].split()[3])
+    return dict(steps_s=steps / seconds, version=text.splitlines()[0] if text else "")
+
+
+def main(argv):
+    p = argparse.ArgumentParser(prog="benchmark.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("state", nargs="?", default=str(DEFAULT_STATE))
+    p.add_argument("--steps", type=int, default=3000)
+    p.add_argument("--out", default=str(ROOT / "results" / "benchmark"))
+    p.add_argument("--one", help=argparse.SUPPRESS)  # internal: one plugin rate for a subprocess, tiles "NXxNY"
+    a = p.parse_args(argv)
+    state = Path(a.state)
+    s = load_state(state)
+    if a.one:
+        nx, ny = (int(v) for v in a.one.split("x"))
+        build(tiled(s, nx, ny), "plugin")
+        print(f"RATE {rate(a.steps)[0]}", flush=True)
+        return
+    res = dict(state=str(state.relative_to(ROOT) if state.is_absolute() and ROOT in state.parents else state), steps=a.steps, git=git_revision(),
+               yade=yade_version(), threads=int(O.numThreads), machine_cores=os.cpu_count(), date=time.strftime("%Y-%m-%d %H:%M"),
+               n=len(s["radius"]), load_average=os.getloadavg()[0])
+    print("plugin law against Law2_ScGeom_FrictPhys_CundallStrack, N = 1400 ...", flush=True)
+    res["law"] = alternate(s, "plugin", s, "builtin", a.steps)
+    res["law"]["cost_ratio"] = res["law"]["b_steps_s"] / res["law"]["a_steps_s"]
+    res["sizes"] = {}
+    for nx, ny in ((1, 1), (2, 2), (4, 2)):
+        t = tiled(s, nx, ny)
+        build(t, "plugin")
+        steps = max(300, a.steps // (nx * ny))
+        sps, ups = rate(steps)
+        res["sizes"][len(t["radius"])] = dict(steps_s=sps, contact_updates_s=ups)
+        print(f"  N = {len(t['radius'])}: {sps:.0f} steps/s, {ups:.3g} contact updates/s", flush=True)
+    print("threads and side-by-side runs (subprocesses) ...", flush=True)
+    one = read_rate(subprocess_rate(state, 1, "1x1", a.steps))
+    two = read_rate(subprocess_rate(state, 2, "1x1", a.steps))
+    big1 = read_rate(subprocess_rate(state, 1, "2x2", a.steps // 4))
+    big2 = read_rate(subprocess_rate(state, 2, "2x2", a.steps // 4))
+    pair = [subprocess_rate(state, 1, "1x1", a.steps) for _ in range(2)]
+    side = [read_rate(q) for q in pair]
+    res["threads"] = dict(n1400_one=one, n1400_two=two, n1400_ratio=two / one, n5600_one=big1, n5600_two=big2, n5600_ratio=big2 / big1)  # N and 4 N
+    res["side_by_side"] = dict(alone=one, each=side, throughput_ratio=sum(side) / one)
+    res["check_export"] = check_and_export_shares(s, Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"}))
+    res["lammps"] = lammps(s, a.steps * 5, Path(a.out) / "lammps")
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "benchmark.json").write_text(json.dumps(res, indent=1) + "\n")
+    (out / "benchmark.md").write_text(markdown(res))
+    print(markdown(res))
+
+
+def markdown(r: dict) -> str:
+    law, th, sb, ce = r["law"], r["threads"], r["side_by_side"], r["check_export"]
+    lines = [f"# Benchmark ({r['date']}, git {r['git']}, YADE {r['yade']}, {r['machine_cores']} cores, load average "
+             f"{r['load_average']:.2f} at the start: other processes share the cores)", "",
+             f"State: {r['state']}; {r['steps']} steps per measurement, medians of 3 alternated rounds.", "",
+             "| measure | value |", "|---|---|",
+             f"| plugin law, N = {r['n']} | {law['a_steps_s']:.0f} steps/s, {law['a_updates_s']:.3g} contact updates/s |",
+             f"| Law2_ScGeom_FrictPhys_CundallStrack, same packing | {law['b_steps_s']:.0f} steps/s |",
+             f"| cost of the plugin / built-in law (target <= 1.15) | {law['cost_ratio']:.3f} |"]
+    for n, v in r["sizes"].items():
+        lines.append(f"| N = {n} | {v['steps_s']:.0f} steps/s, {v['contact_updates_s']:.3g} contact updates/s |")
+    lines += [f"| 2 threads / 1, N = {r['n']} | {th['n1400_ratio']:.2f} ({th['n1400_two']:.0f} against {th['n1400_one']:.0f} steps/s) |",
+              f"| 2 threads / 1, N = {4 * r['n']} | {th['n5600_ratio']:.2f} ({th['n5600_two']:.0f} against {th['n5600_one']:.0f} steps/s) |",
+              f"| two runs side by side, total throughput / one alone | {sb['throughput_ratio']:.2f} |",
+              f"| equilibrium check, share of a check interval ({ce['check_interval_steps']} steps) | {100 * ce['check_share']:.2f} % |",
+              f"| state export ({ce['export_s']:.3f} s), share of one check interval | {100 * ce['export_share_of_interval']:.2f} % (once per stage) |"]
+    lm = r.get("lammps")
+    if lm is None:
+        lines.append("| LAMMPS | not installed (apt-get install lammps) |")
+    elif "error" in lm:
+        lines.append(f"| LAMMPS | failed: {lm['error'][-200:]} |")
+    else:
+        lines.append(f"| LAMMPS gran/hooke/history, same packing, dt, K_N | {lm['steps_s']:.0f} steps/s; ours / LAMMPS = {law['a_steps_s'] / lm['steps_s']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+main(sys.argv[1:])
