@@ -47,7 +47,11 @@ public:
 			":math:`-c_T\\,\\dot u_t` NOT in the paper's law (1, the default, = none). It vanishes at rest, so equilibrium states obey the paper's static law; "
 			"the compression program uses it to damp the tangential vibrations that the normal viscosity alone leaves undamped."))
 		((Real,eR,1.,Attr::triggerPostLoad,"Restitution :math:`e_R` [-] of the rolling contact oscillator, in (0, 1]: a rolling viscosity "
-			":math:`-c_R(\\omega_2-\\omega_1)` NOT in the paper's law (1, the default, = none); used only with rolling resistance, for the same reason as :yref:`eT<CohPowderMat.eT>`."))
+			":math:`-c_R(\\omega_2-\\omega_1)` NOT in the paper's law (1, the default, = none), for the same reason as :yref:`eT<CohPowderMat.eT>`; "
+			"its coefficient scales with :math:`K_R`, or without rolling resistance with :yref:`krViscous<CohPowderMat.krViscous>`."))
+		((Real,krViscous,0.,Attr::triggerPostLoad,"Stiffness scale [F L / rad] of the rolling viscosity when there is no rolling resistance "
+			"(:math:`\\mu_R = 0`): :math:`c_R = 2\\zeta(e_R)\\sqrt{k I_1 I_2/(I_1+I_2)}` with k = krViscous; 0 (default) = no rolling viscosity "
+			"without RR.  Without it, rolling motions of a loose network without RR (no slip, no gap change) are not damped at all."))
 		,
 		density = 4 / Mathr::PI;
 		createIndex();
@@ -109,7 +113,8 @@ public:
 		"With :math:`\\mu_R = 0` the rolling constants are 0 and no rolling spring is computed. "
 		"The optional tangential and rolling viscosities (not in the paper, off by default) use the same rule on their own oscillators: "
 		":math:`c_T = 2\\zeta(e_T)\\sqrt{K_T m_{red}/3}` (a sliding contact between two disks moves the mass :math:`m_{red}/3`, "
-		"since :math:`1/m + r^2/I = 3/m`), :math:`c_R = 2\\zeta(e_R)\\sqrt{K_R I_{red}}`."
+		"since :math:`1/m + r^2/I = 3/m`), :math:`c_R = 2\\zeta(e_R)\\sqrt{K_R I_{red}}` (:yref:`CohPowderMat.krViscous` in place of "
+		":math:`K_R` without rolling resistance)."
 	);
 	// clang-format on
 };

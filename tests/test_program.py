@@ -70,6 +70,7 @@ def test_reload_branches_leave_the_loading_curve_and_the_last_one_comes_back():
         (dict(unload_from=(-1,)), "unload_from must be"),
         (dict(p_factor=1.0), "p_factor must be > 1"),
         (dict(history_at=-0.1), "history_at must be >= 0"),
+        (dict(kr_viscous=-1.0), "kr_viscous must be >= 0"),
         (dict(history_interval=0), "history_interval must be > 0"),
     ],
 )

@@ -11,11 +11,11 @@ import twodisks as td
 from params import ContactLaw
 
 
-def bonded_pair(law, e_t=1.0, e_r=1.0):
+def bonded_pair(law, e_t=1.0, e_r=1.0, kr_viscous=0.0):
     """Two equal disks (r = 0.5) bonded at the equilibrium overlap, free (no cell control)."""
     scene.periodic_cell(8.0, 8.0)
     mat = scene.material(law)
-    mat.eT, mat.eR = e_t, e_r
+    mat.eT, mat.eR, mat.krViscous = e_t, e_r, kr_viscous
     scene.add_disk(3.0, 4.0, 0.5, mat)
     scene.add_disk(4.0 - 1.0 / law.kappa, 4.0, 0.5, mat)
     O.engines = scene.engines(law, 0.5)
@@ -80,3 +80,31 @@ def test_set_viscosity_gives_existing_contacts_what_new_ones_get():
     O.reset()
     new = bonded_pair(law, e_t=0.1, e_r=0.2)
     assert (old.ct, old.cr) == pytest.approx((new.ct, new.cr), rel=1e-12) and old.ct > 0 and old.cr > 0
+
+
+def test_without_rr_rolling_is_damped_only_by_the_rolling_viscosity_scale():
+    """No rolling spring without RR: a pure rolling motion keeps its energy, unless krViscous gives the
+    rolling viscosity a stiffness scale (then c_R = 2 zeta(e_R) sqrt(krViscous I_red))."""
+    law = ContactLaw(mu=100.0)  # mu_R = 0
+    for kr_viscous, damped in [(0.0, False), (10.0, True)]:
+        O.reset()
+        phys = bonded_pair(law, e_r=0.1, kr_viscous=kr_viscous)
+        assert phys.kr == 0
+        O.bodies[0].state.angVel = Vector3(0, 0, -1e-3)  # rolling without slip: nothing but the rolling viscosity acts
+        O.bodies[1].state.angVel = Vector3(0, 0, 1e-3)
+        td.steps(1)
+        e0 = td.kinetic_energy()
+        td.steps(20000)
+        assert (td.kinetic_energy() < 0.01 * e0) == damped
+        i_red = O.bodies[0].state.inertia[2] / 2
+        assert phys.cr == pytest.approx(CohPowderLaw.dampingCoefficient(0.1, i_red, kr_viscous) if kr_viscous else 0.0)
+
+
+def test_set_viscosity_gives_existing_contacts_without_rr_what_new_ones_get():
+    law = ContactLaw()
+    bonded_pair(law)
+    compression.set_viscosity(0.1, 0.2, 10.0)
+    old = O.interactions[0, 1].phys
+    O.reset()
+    new = bonded_pair(law, e_t=0.1, e_r=0.2, kr_viscous=10.0)
+    assert (old.ct, old.cr) == pytest.approx((new.ct, new.cr), rel=1e-12) and old.cr > 0

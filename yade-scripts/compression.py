@@ -85,14 +85,15 @@ def set_pressure(p: float, loading: Loading, f0: float | None = None) -> None:
     c.dead = False
 
 
-def set_viscosity(e_t: float, e_r: float) -> None:
+def set_viscosity(e_t: float, e_r: float, kr_viscous: float = 0.0) -> None:
     """Tangential and rolling contact viscosities (restitutions e_t, e_r; 1 = none), in the
     material and in every existing interaction, with the Ip2 functor's rule:
-    c_T = 2 zeta(e_T) sqrt(K_T m_red / 3), c_R = 2 zeta(e_R) sqrt(K_R I_red)."""
+    c_T = 2 zeta(e_T) sqrt(K_T m_red / 3), c_R = 2 zeta(e_R) sqrt(K I_red), K = K_R, or
+    kr_viscous (CohPowderMat.krViscous, F a / rad) without rolling resistance."""
     mat = O.materials[0]
-    if (mat.eT, mat.eR) == (e_t, e_r):
+    if (mat.eT, mat.eR, mat.krViscous) == (e_t, e_r, kr_viscous):
         return
-    mat.eT, mat.eR = e_t, e_r
+    mat.eT, mat.eR, mat.krViscous = e_t, e_r, kr_viscous
     for i in O.interactions:
         if not i.isReal:
             continue
@@ -100,8 +101,9 @@ def set_viscosity(e_t: float, e_r: float) -> None:
         p = i.phys
         m_red = s1.mass * s2.mass / (s1.mass + s2.mass)
         i_red = s1.inertia[2] * s2.inertia[2] / (s1.inertia[2] + s2.inertia[2])
+        k_roll = p.kr if p.kr > 0 else kr_viscous
         p.ct = CohPowderLaw.dampingCoefficient(e_t, m_red / 3, p.ks) if e_t < 1 else 0.0
-        p.cr = CohPowderLaw.dampingCoefficient(e_r, i_red, p.kr) if e_r < 1 and p.kr > 0 else 0.0
+        p.cr = CohPowderLaw.dampingCoefficient(e_r, i_red, k_roll) if e_r < 1 and k_roll > 0 else 0.0
 
 
 def fix_cell() -> None:
@@ -202,7 +204,7 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         last["r"] = r
         rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))
         if not last["quenched"] and (quenchable(r.ratios(tol), rate, loading.i_a / t) or O.iter >= quench_step):
-            set_viscosity(loading.e_t, loading.e_r)
+            set_viscosity(loading.e_t, loading.e_r, loading.kr_viscous * O.materials[0].kn)
             last["quenched"] = True
         return r.equilibrated(tol), r
 

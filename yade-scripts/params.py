@@ -216,6 +216,12 @@ class Loading:
                     quench_time: used from the start, they make contacts stickier and
                     the type 1 packing looser (N = 200, RR: Phi 0.620 against 0.657).
                     Both vanish at rest: equilibrium states obey the paper's static law.
+    kr_viscous      without rolling resistance, the stiffness scale K / (K_N a^2) of the
+                    rolling viscosity (CohPowderMat.krViscous; with RR, K_R itself): the
+                    paper's RR value 1e-4.  Without RR nothing else damps rolling: at
+                    N = 1400, type 1 without RR, forces stayed about 110 tolerances for
+                    100 T0 after the quench, the relative motion at the contacts being pure
+                    rolling (rms 1.2e-4 a / T0, against 6e-8 of slip).  0: none.
     quench_time     longest time, in inertial times, before e_t and e_r are switched on.
     tol_force, tol_moment, tol_stress, tol_kinetic
                     equilibrium tolerances of section II D 1, in units of F1,
@@ -249,6 +255,7 @@ class Loading:
     cell_damping: float = 0.25
     e_t: float = 0.1
     e_r: float = 0.1
+    kr_viscous: float = 1e-4
     quench_time: float = 1000.0
     tol_force: float = 1e-5
     tol_moment: float = 1e-5
@@ -275,6 +282,7 @@ class Loading:
         _check(0 <= self.cell_damping < 1, f"cell_damping must be in [0, 1), got {self.cell_damping}")
         _check(0 < self.e_t <= 1, f"e_t must be in (0, 1], got {self.e_t}")
         _check(0 < self.e_r <= 1, f"e_r must be in (0, 1], got {self.e_r}")
+        _check(self.kr_viscous >= 0, f"kr_viscous must be >= 0, got {self.kr_viscous}")
         _check(self.history_at is None or self.history_at >= 0, f"history_at must be >= 0, got {self.history_at}")
         for name in ("history_interval", "tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time", "quench_time"):
             _check(getattr(self, name) > 0, f"{name} must be > 0, got {getattr(self, name)}")
