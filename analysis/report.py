@@ -30,6 +30,7 @@ import forces  # noqa: E402
 import network  # noqa: E402
 import report_elastic as elastic  # noqa: E402
 import report_geometry as geometry  # noqa: E402
+import report_numerics as numerics  # noqa: E402
 import report_structure as structure  # noqa: E402
 import state as state_file  # noqa: E402
 from samples import expected_stages, load_samples  # noqa: E402
@@ -305,18 +306,25 @@ def table_iii(df: pd.DataFrame) -> str:
         curves = []
         for sample, g in samples:
             pts = g[g.p_star >= p0 * (1 - 1e-3)]
-            if len(pts) >= 8:
-                curves.append((pts.p_star.values, pts.phi.values))
             if len(pts) < 8:
                 lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (fewer than 8 loading states above P0* = {p0:g}) | | | | | | {refs} |")
                 continue
-            f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
+            try:
+                f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
+            except RuntimeError:
+                lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (the fit of Eq. 11 did not converge) | | | | | {eq9_cell(pts, p0)} | {refs} |")
+                continue
+            curves.append((pts.p_star.values, pts.phi.values))
             e = f.errors
             lines.append(f"| {sample} | {mur:g} | {len(pts)} | {f.lam:.3f} +- {e['lam']:.3f} | {f.alpha:.2f} +- {e['alpha']:.2f} | "
                          f"{f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.3f} | {f.phi_max:.4f} | {eq9_cell(pts, p0)} | {refs} |")
         same = [c for c in curves if len(c[0]) == len(curves[0][0]) and np.allclose(c[0], curves[0][0], rtol=1e-6)] if curves else []
         if len(same) >= 2:
-            b = consolidation.bootstrap_eq11(same, p0)
+            try:
+                b = consolidation.bootstrap_eq11(same, p0)
+            except (RuntimeError, ValueError):
+                lines.append(f"| mean of {len(same)} samples | {mur:g} | | missing (the fit of Eq. 11 did not converge) | | | | | | {refs} |")
+                continue
             f, e = b["fit"], b["errors"]
             lines.append(f"| mean of {len(same)} samples (bootstrap, {b['resamples']} resamples) | {mur:g} | {len(same[0][0])} | {f.lam:.3f} +- {e['lam']:.3f} | "
                          f"{f.alpha:.2f} +- {e['alpha']:.2f} | {f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.4f} +- {e['phi0']:.4f} | "
@@ -373,6 +381,8 @@ def build(results: Path, out: Path) -> Path:
                             ("Normal force distributions (Fig. 18)", figure_force_pdf(df, out)),
                             ("Normal forces in units of a P at large P* (Fig. 19)", figure_force_wing(df, out))):
             parts += [f"## {title}", "", f"![{title}]({name})" if name else "missing (no state at these pressures yet)", ""]
+        parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(df, out), "",
+                  "## Stiff and extreme cases (issue 6)", "", *numerics.extremes(df, results), ""]
         parts += ["## Force networks (as Figs. 2-4)", "", *network_pictures(df, out), "",
                   "## Stages of each sample", ""]
         for (study, sample), g in df.groupby(["study", "sample"], sort=True):

@@ -149,8 +149,11 @@ def figure_inverse_phi(df: pd.DataFrame, out: Path, paper) -> str | None:
         line, = ax.plot(g.p_star, 1 / g.phi, "o", ms=4, label=f"{sample} (mu_R/a = {mur:g})")
         drawn = True
         pts = g[g.p_star >= p0 * (1 - 1e-3)]
-        if len(pts) >= 8:
-            f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
+        try:
+            f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0) if len(pts) >= 8 else None
+        except RuntimeError:  # no crossover in these data: the points alone
+            f = None
+        if f is not None:
             q = np.geomspace(p0, g.p_star.max(), 200)
             ax.plot(q, consolidation.eq11(q, f.phi0, f.lam, f.alpha, f.p1, p0), "-", color=line.get_color(), lw=1,
                     label=f"Eq. 11: lambda {f.lam:.3f}, alpha {f.alpha:.2f}, P1* {f.p1:.2f}")

@@ -109,3 +109,8 @@ def test_the_recorded_stage_is_the_papers_step_from_0_177_to_0_237_with_cohesion
     assert Loading().history_pressure(Preparation()) == pytest.approx(0.2371, rel=1e-3)
     assert Loading().history_pressure(Preparation(kind="cohesionless")) is None
     assert Loading(history_at=0).history_pressure(Preparation()) is None
+
+
+def test_the_loading_program_stops_at_the_top():
+    got = names(loading=Loading(program="loading", p_max=1.334))
+    assert got[-1][0] == "17-load-p1.334" and all(b in ("prep", "load") for _, _, b in got)

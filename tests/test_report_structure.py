@@ -47,3 +47,19 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
     assert "| t2RR | 04-load-p0.03162 | P* = 0.03162 | 0.0001 | 5.000e-01 | 5.000e-01 |" in text
     assert (out / "moduli.png").is_file() and (out / "eq7_elastic_prediction.png").is_file() and (out / "force_pdf_scaled.png").is_file()
     assert (folder / "moduli.csv").is_file()
+
+
+def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one(tmp_path):
+    """Synthetic summaries: the time-step settings differ by known shifts of Phi."""
+    p = 0.01 * 10 ** (np.arange(18) / 8)
+    for name, shift, wall in (("ref-s21", 0.002, 1.0), ("dt0.05-s21", 0.0, 2.0), ("dt0.05-s22", 0.0, 2.0)):
+        folder = tmp_path / "error-vs-time" / name
+        rows = [dict(summary_row(f"{k:02d}-load-p{q:.4g}", q, 0.5 + 0.1 * np.log10(q / 0.01) + shift), wall_time_s=wall * 3600 / len(p)) for k, q in enumerate(p)]
+        write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400, seed=21), rows, {})
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    assert "Rows of `yade-scripts/tables/error-vs-time.table` run: 3 of 27" in text
+    line = next(l for l in text.splitlines() if l.startswith("| time step c | ref |"))
+    cells = [c.strip() for c in line.split("|")]
+    assert cells[4] == "1.00" and cells[5] == "+0.0020" and cells[6] == "+0.0020"  # wall time, Phi(0.1), Phi(1) against dt0.05
+    assert "| time step c | dt0.2 | missing |" in text
+    assert "| kappa | missing (its most accurate setting kappa1e6 has not run) |" in text

@@ -220,3 +220,15 @@ def test_a_small_unloading_in_yade_gives_the_strain_of_the_stiffness_matrix(refe
     O.reset()
     # 0.3% found; the stress tolerance 1e-5 F1 is 1.1% of Delta P
     assert strain == pytest.approx(-dp / b.bulk, rel=0.02)
+
+
+def test_a_stage_that_cannot_equilibrate_stops_the_study_with_its_reason_on_record(tmp_path):
+    import json
+
+    row = Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3), Loading(p_max=0.018, max_stage_time=0.5), "short")
+    with pytest.raises(StudyError, match="00-load-p0.01.*not reached after"):
+        Study(row, tmp_path, log=lambda *a: None).run()
+    failure = json.loads((tmp_path / "failure.json").read_text())
+    assert failure["stage"] == "00-load-p0.01" and "not reached" in failure["message"]
+    assert not (tmp_path / "summary.csv").exists()  # nothing counted as done
+    O.reset()

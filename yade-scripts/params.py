@@ -169,7 +169,7 @@ class Preparation:
         _check(self.first_pressure > 0, f"first_pressure must be > 0, got {self.first_pressure}")
 
 
-PROGRAMS = ("preparation", "consolidation", "moist_tamping", "reload")
+PROGRAMS = ("preparation", "loading", "consolidation", "moist_tamping", "reload")
 
 #: the paper's pressure step factor on loading (section II D 2)
 P_FACTOR = 10 ** (1 / 8)
@@ -180,6 +180,8 @@ class Loading:
     """The compression program after the preparation (section II D 2) and its numerics.
 
     program         preparation: only the initial equilibrated sample;
+                    loading: pressure x p_factor per step from the first pressure up
+                      to p_max, no unloading (the error-against-run-time series);
                     consolidation: pressure x p_factor per step from the first
                       pressure up to p_max, then the same steps down;
                     moist_tamping: up to p_max, then F0 set to zero, re-equilibrated,

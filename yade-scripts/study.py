@@ -8,8 +8,10 @@ equilibrated state (section II D 1), which is saved three ways, in this order:
                                its contact list every history_interval (history.py);
   summary.csv                  one row: pressure, Phi, coordination, the four
                                residuals, steps, simulated and wall time, provenance.
-The folder also holds parameters.json (the row's parameters) and stages.json (the
-planned stages, so that a report can tell missing ones).
+The folder also holds parameters.json (the row's parameters), stages.json (the
+planned stages, so that a report can tell missing ones) and, after a stage that
+failed (diverged, or not equilibrated within its time), failure.json with the
+message (removed once that stage succeeds).
 A stage is done when its summary row exists.  Every stage, resumed or not, starts
 by loading its parent's checkpoint, so an interrupted and resumed study takes the
 same steps as an uninterrupted one (bitwise on one thread).
@@ -105,6 +107,8 @@ def stages(row: Row, folder: Path = Path(".")) -> list[Stage]:
         else:
             add(name, "load", eq(p, name))
     top = len(ladder) - 1
+    if loading.program == "loading":
+        return out
     if loading.program == "consolidation":
         for k, p in enumerate(reversed(ladder[:-1]), start=top + 1):
             add(_name(k, "unload", p), "unload", eq(p, _name(k, "unload", p)))
@@ -247,7 +251,13 @@ class Study:
                 continue
             if stage.parent is not None and not self.checkpoint(stage.parent).is_file():
                 raise StudyError(f"stage {stage.name}: the state of its parent stage {stage.parent} is missing ({self.checkpoint(stage.parent)})")
-            self._run_stage(stage)
+            try:
+                self._run_stage(stage)
+            except StudyError as e:
+                (self.out / "failure.json").write_text(json.dumps(dict(stage=stage.name, message=str(e), git=git_revision(),
+                                                                      date=time.strftime("%Y-%m-%d %H:%M")), indent=1) + "\n")
+                raise
+            (self.out / "failure.json").unlink(missing_ok=True)
             if stage.name == until:
                 break
         self.log(f"{self.row.description}: all {len(self.stages)} stages done" if len(self.done()) == len(self.stages)

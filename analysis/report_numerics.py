@@ -1,0 +1,120 @@
+"""The report's sections on numerics (issue 6): error against run time, and the stiff and extreme cases.
+
+Both read the studies of their tables (results/error-vs-time/, results/extremes/) and
+list the rows of the table that have not run as missing.
+"""
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import consolidation  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "yade-scripts"))
+from table import check_table  # noqa: E402  (plain Python: the rows of a table)
+
+TABLES = ROOT / "yade-scripts" / "tables"
+
+#: choice -> (settings of the error-vs-time table, the most accurate one)
+CHOICES = {
+    "time step c": (["dt0.2", "ref", "dt0.05"], "dt0.05"),
+    "I_a": (["ref", "ia0.01"], "ia0.01"),
+    "kappa": (["kappa1e4", "ref", "kappa1e6"], "kappa1e6"),
+    "tolerances": (["tol1e-4", "ref"], "ref"),
+    "N": (["n200", "ref", "n800"], "n800"),
+}
+#: the pressures at which Phi is compared, and the range of the Eq. 9 fit (lambda)
+COMPARE_AT = (0.1, 1.0)
+EQ9_RANGE = (0.0316, 0.3)
+
+
+def setting_of(description: str) -> str:
+    return description.rsplit("-s", 1)[0]
+
+
+def per_sample(g: pd.DataFrame) -> dict:
+    loads = g[g.branch == "load"]
+    out = dict(wall_h=g.wall_time_s.sum() / 3600, done=len(g))
+    for p in COMPARE_AT:
+        row = loads[(loads.p_star / p - 1).abs() < 0.02]
+        out[f"phi_{p:g}"] = float(row.phi.iloc[0]) if len(row) else math.nan
+    sel = loads[(loads.p_star >= EQ9_RANGE[0] * 0.999) & (loads.p_star <= EQ9_RANGE[1] * 1.001)]
+    out["lam"] = consolidation.fit_eq9(sel.p_star.values, sel.phi.values, EQ9_RANGE[0])["lam"] if len(sel) >= 3 else math.nan
+    return out
+
+
+def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
+    table = TABLES / "error-vs-time.table"
+    planned = [r.description for r in check_table(table)]
+    sel = df[df.study == "error-vs-time"] if len(df) else df
+    samples = {s: per_sample(g) for s, g in sel.groupby("sample")} if len(sel) else {}
+    missing = [d for d in planned if d not in samples]
+    lines = [f"Rows of `{table.relative_to(ROOT)}` run: {len(samples)} of {len(planned)}"
+             + (f"; missing: {', '.join(missing)}" if missing else "") + ".", ""]
+    if not samples:
+        return lines
+    stats = {}
+    for setting in sorted({setting_of(s) for s in samples}):
+        vals = [v for s, v in samples.items() if setting_of(s) == setting]
+        stats[setting] = {k: (np.nanmean([v[k] for v in vals]), np.nanstd([v[k] for v in vals], ddof=1) if len(vals) > 1 else math.nan, len(vals))
+                          for k in vals[0]}
+    lines += ["| choice | setting | seeds | wall time per sample [h] | " + " | ".join(f"Phi(P* = {p:g}) - best" for p in COMPARE_AT)
+              + " | lambda - best | noise floor (seed std / sqrt(seeds)) of Phi(1), lambda |", "|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 2)]
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    for choice, (settings, best) in CHOICES.items():
+        if best not in stats:
+            lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(COMPARE_AT) + 4))
+            continue
+        xs, ys = [], []
+        for s in settings:
+            if s not in stats:
+                lines.append(f"| {choice} | {s} | missing |" + " |" * (len(COMPARE_AT) + 3))
+                continue
+            st, b = stats[s], stats[best]
+            devs = [st[f"phi_{p:g}"][0] - b[f"phi_{p:g}"][0] for p in COMPARE_AT]
+            floor = [st[f"phi_{COMPARE_AT[-1]:g}"][1] / math.sqrt(st["wall_h"][2]), st["lam"][1] / math.sqrt(st["wall_h"][2])]
+            lines.append(f"| {choice} | {s} | {st['wall_h'][2]} | {st['wall_h'][0]:.2f} | " + " | ".join(f"{d:+.4f}" for d in devs)
+                         + f" | {st['lam'][0] - b['lam'][0]:+.4f} | {floor[0]:.4f}, {floor[1]:.4f} |")
+            xs.append(st["wall_h"][0])
+            ys.append(abs(devs[-1]))
+        ax.plot(xs, ys, "o-", label=choice)
+    ax.set_xlabel("wall time per sample [h]")
+    ax.set_ylabel("|Phi(P* = 1) - most accurate|")
+    ax.set_yscale("symlog", linthresh=1e-4)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "error_vs_time.png", dpi=120)
+    plt.close(fig)
+    return lines + ["", "![error against run time](error_vs_time.png)"]
+
+
+def extremes(df: pd.DataFrame, results: Path) -> list[str]:
+    table = TABLES / "extremes.table"
+    rows = check_table(table)
+    lines = ["| case | stages done / planned | equilibrated | largest residual / tolerance (force, moment, stress, kinetic) | steps | wall [s] | what happened |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        folder = results / "extremes" / r.description
+        g = df[(df.study == "extremes") & (df["sample"] == r.description)] if len(df) else df
+        failure = json.loads((folder / "failure.json").read_text()) if (folder / "failure.json").is_file() else None
+        planned = len(json.loads((folder / "stages.json").read_text())) if (folder / "stages.json").is_file() else "?"
+        if g.empty and failure is None:
+            lines.append(f"| {r.description} | missing | | | | | not run yet |")
+            continue
+        tol = (r.loading.tol_force, r.loading.tol_moment, r.loading.tol_stress, r.loading.tol_kinetic)
+        res = ", ".join(f"{(g[k] / g.f1).max() / t:.2g}" for k, t in zip(("res_force", "res_moment", "res_stress", "res_kinetic"), tol)) if len(g) else "-"
+        eq = "all" if len(g) and (g.equilibrated.astype(str) == "True").all() else ("none" if g.empty else "not all")
+        what = f"stopped at {failure['stage']}: {failure['message']}" if failure else ("finished" if len(g) == planned else "running or interrupted")
+        lines.append(f"| {r.description} | {len(g)} / {planned} | {eq} | {res} | {int(g.steps.sum()) if len(g) else 0} | "
+                     f"{g.wall_time_s.sum():.0f} | {what} |")
+    return lines
