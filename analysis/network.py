@@ -51,3 +51,28 @@ def draw(state, f1: float, path, title: str = "", max_width: float = 3.0) -> Non
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)
+
+
+def draw_increments(state, delta_n, energy, path, title: str = "", share: float = 0.95, max_width: float = 3.0) -> None:
+    """Normal force increments of a pressure step (Fig. 24): width ~ |Delta N|, red for the contacts that
+    together hold `share` of the elastic energy (the largest first), grey for the others."""
+    order = np.argsort(energy)[::-1]
+    cum = np.cumsum(energy[order])
+    top = np.zeros(len(energy), bool)
+    top[order[: int(np.searchsorted(cum, share * cum[-1])) + 1]] = True
+    segs, _ = segments(state)
+    dn = np.concatenate([delta_n, delta_n])
+    width = np.maximum(max_width * np.abs(dn) / max(np.abs(dn).max(), 1e-300), 0.2)
+    colours2 = np.where(np.concatenate([top, top])[:, None], np.array([[0.85, 0.05, 0.05]]), np.array([[0.6, 0.6, 0.6]]))
+    fig, ax = plt.subplots(figsize=(6.5, 6.5 * state.cell[1] / state.cell[0]))
+    ax.add_collection(PatchCollection([Circle(p, r) for p, r in zip(state.pos, state.radius)], facecolor="0.95", edgecolor="0.8", linewidth=0.2))
+    ax.add_collection(LineCollection(segs, linewidths=width, colors=colours2))
+    ax.set_xlim(0, state.cell[0])
+    ax.set_ylim(0, state.cell[1])
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(title + f"\nwidth ~ |Delta N|; red: the {100 * top.mean():.0f}% of bonds holding {100 * share:.0f}% of the energy", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

@@ -361,7 +361,8 @@ def build(results: Path, out: Path) -> Path:
         parts += ["## Contact changes within that step (Fig. 28)", "",
                   f"![contact history]({hist})" if hist else "missing (no recorded stage yet)", "",
                   "## Displacement field, affine part removed (Fig. 27)", "", *structure.figure_displacement(df, out), ""]
-        parts += ["## Geometry: fractal dimension and blob size (section IV, Figs. 15-16, Eq. 12)", "", *geometry.section(df, out), ""]
+        geo = geometry.measure(df)
+        parts += ["## Geometry: fractal dimension and blob size (section IV, Figs. 15-16, Eq. 12)", "", *geometry.section(df, out, geo), ""]
         tabs = elastic.tables(df)
         mod = elastic.figure_moduli(tabs, df, out)
         z_fig, z_text = elastic.figure_eq17(tabs, df, out)
@@ -374,6 +375,10 @@ def build(results: Path, out: Path) -> Path:
                   f"![moduli against z*]({z_fig})" if z_fig else "", z_text, "",
                   f"![moduli against K_R]({kr_fig})" if kr_fig else "Fig. 26 (several K_R): missing (no mu_R/a = 0.05 sample yet)", "",
                   *elastic.table(tabs, df), ""]
+        blob = elastic.figure_blob_moduli(tabs, df, geo, out)
+        parts += ["### Bulk modulus against blob size (section V B 6: B ~ xi^-3)", "",
+                  f"![B against xi]({blob})" if blob else "missing (no state with both a blob size and a modulus yet)", "",
+                  "### Force increments of a pressure step (Fig. 24)", "", *elastic.pictures_increments(df, out), ""]
         eq7 = elastic.figure_eq7(tabs, df, out)
         parts += ["### Eq. 7: linear elasticity about reference states (Figs. 1, 14)", "",
                   f"![Eq. 7]({eq7})" if eq7 else "missing (no unloaded sample yet)", ""]

@@ -12,7 +12,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+import moduli  # noqa: E402
 import moduli_table  # noqa: E402
+import network  # noqa: E402
+import state as state_file  # noqa: E402
+import stiffness  # noqa: E402
 
 
 def tables(df: pd.DataFrame) -> dict:
@@ -41,8 +45,8 @@ def figure_moduli(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
         load = t.branch != "unload"
         line, = ax.loglog(p[load], t.bulk[load], "o-", ms=4, label=f"{sample} B")
         ax.loglog(p[load], t.shear[load], "s-", ms=4, color=line.get_color(), mfc="none", label=f"{sample} G")
-        ax.loglog(p[load], t.b_voigt[load], ":", color=line.get_color(), lw=1, label=f"{sample} B^V (Eq. 14)")
-        ax.loglog(p[load], t.b_reuss[load], "--", color=line.get_color(), lw=1, label=f"{sample} B^R (Eq. 16)")
+        ax.loglog(p[load], t.b_voigt[load], "v:", ms=4, color=line.get_color(), lw=1, label=f"{sample} B^V (Eq. 14)")
+        ax.loglog(p[load], t.b_reuss[load], "^--", ms=4, color=line.get_color(), lw=1, label=f"{sample} B^R (Eq. 16)")
         drawn = True
     if not drawn:
         plt.close(fig)
@@ -179,6 +183,60 @@ def figure_eq7(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
         ax.legend(fontsize=6)
     fig.tight_layout()
     path = out / "eq7_elastic_prediction.png"
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path.name
+
+
+def pictures_increments(df: pd.DataFrame, out: Path) -> list[str]:
+    """Fig. 24: the force increments of a pressure step at each sample's lowest pressure and, if there, P* = 0.178."""
+    lines = []
+    for sample, g in df[df.branch == "load"].groupby("sample"):
+        law = json.loads((Path(g.folder.iloc[0]) / "parameters.json").read_text())["law"]
+        kn = law["kappa"]
+        kr = law["kr_over_kn_a2"] * kn if law["mur_over_a"] > 0 else 0.0
+        picks = [g.iloc[0]] + [r for _, r in g.iterrows() if abs(r.p_star / 0.1778 - 1) < 2e-3]
+        for r in picks:
+            path = Path(r.folder) / "states" / f"{r.stage}.npz"
+            if not path.is_file():
+                continue
+            s = state_file.load(path)
+            b = stiffness.bonds_of(s, kn, law["kt_over_kn"] * kn, kr, 1.0 if law["cohesive"] else 0.0, law["d0_over_a"])
+            try:
+                energy, forces = moduli.pressure_step_energies(b, len(s.radius), s.cell)
+            except moduli.MechanismError as e:
+                lines.append(f"- {sample} / {r.stage}: {e}")
+                continue
+            name = f"increments_{sample}_{r.stage}.png"
+            network.draw_increments(s, forces[:, 0], np.maximum(energy, 0), out / name, f"{sample}, {r.stage}: Phi = {r.phi:.3f}")
+            lines += [f"![{sample} {r.stage} increments]({name})", ""]
+    return lines or ["missing (no loading state yet)"]
+
+
+def figure_blob_moduli(tabs: dict, df: pd.DataFrame, geometry_rows: pd.DataFrame, out: Path) -> str | None:
+    """B against the blob size xi (section V B 6: B ~ xi^-3)."""
+    if geometry_rows is None or geometry_rows.empty:
+        return None
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    drawn = False
+    for sample, t in tabs.items():
+        t = t[np.isclose(t.kr_over_kn_a2, law_kr_of(df, sample)) & t.bulk.notna()].set_index("stage")
+        g = geometry_rows[(geometry_rows["sample"] == sample) & geometry_rows.xi.notna()]
+        pts = [(r.xi, t.loc[r.stage, "bulk"]) for _, r in g.iterrows() if r.stage in t.index]
+        if pts:
+            ax.loglog(*zip(*pts), "o", ms=4, label=sample)
+            drawn = True
+    if not drawn:
+        plt.close(fig)
+        return None
+    x = np.array(ax.get_xlim())
+    y0 = np.exp(np.mean(np.log(ax.get_ylim())))
+    ax.loglog(x, y0 * (x / x.mean()) ** -3, "k:", lw=1, label="slope -3")
+    ax.set_xlabel("xi [a]")
+    ax.set_ylabel("B / K_N")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = out / "bulk_vs_xi.png"
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path.name

@@ -70,10 +70,10 @@ def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for sample, h in g.groupby("sample"):
         pos = h[h.p_star > 0]
-        axes[0].semilogx(pos.p_star, pos.xi_prime, "o-", ms=4, label=f"{sample} xi'")
+        line, = axes[0].semilogx(pos.p_star, pos.xi_prime, "o-", ms=4, label=f"{sample} xi'")
         ok = h.xi.notna()
-        axes[1].loglog(h.phi[ok], h.xi[ok], "s", ms=4, label=f"{sample} xi")
-        axes[1].loglog(h.phi, h.xi_prime, "o", ms=4, mfc="none", label=f"{sample} xi'")
+        axes[1].loglog(h.phi[ok], h.xi[ok], "s", ms=4, color=line.get_color(), label=f"{sample} xi (I(k) fit)")
+        axes[1].loglog(h.phi, h.xi_prime, "o", ms=4, mfc="none", color=line.get_color(), label=f"{sample} xi' (pores)")
     axes[0].set_xlabel("P*")
     axes[0].set_ylabel("xi' (pores' mass-averaged radius of gyration) [a]")
     axes[1].set_xlabel("Phi")
@@ -99,8 +99,9 @@ def table(g: pd.DataFrame) -> list[str]:
     return lines
 
 
-def section(df: pd.DataFrame, out: Path) -> list[str]:
-    g = measure(df)
+def section(df: pd.DataFrame, out: Path, g: pd.DataFrame | None = None) -> list[str]:
+    """The section's lines; g: measure(df), if already computed."""
+    g = measure(df) if g is None else g
     if g.empty:
         return ["missing (no cohesive state yet)"]
     a, b = figure_intensity(g, out), figure_blob(g, out)
