@@ -1,4 +1,5 @@
 """Coordination split, rattlers and the report on hand-built inputs whose answers are known."""
+import dataclasses
 import json
 
 import numpy as np
@@ -7,6 +8,7 @@ import pytest
 
 import coordination
 import report
+from params import ContactLaw
 from state import State
 
 
@@ -51,7 +53,7 @@ def test_deviation_uses_combined_error_bars_or_says_there_is_none():
 def test_the_report_shows_missing_runs_as_missing(tmp_path):
     sample = tmp_path / "series" / "t2RR"
     (sample / "states").mkdir(parents=True)
-    params = dict(description="t2RR", law=dict(mur_over_a=0.005, kr_over_kn_a2=1e-4), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
+    params = dict(description="t2RR", law=dataclasses.asdict(ContactLaw(mur_over_a=0.005)), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
                   loading=dict(program="consolidation"))
     (sample / "parameters.json").write_text(json.dumps(params))
     (sample / "stages.json").write_text(json.dumps([{"stage": s} for s in ("prep-aggregated", "prep-p0", "00-load-p0.01", "01-load-p0.01334")]))
@@ -75,7 +77,7 @@ def test_the_report_fits_eq11_to_a_consolidation_curve(tmp_path):
     for name, offset in (("synthetic", 0.0), ("shifted", 0.004)):  # two samples, 1/Phi shifted by 0.004
         sample = tmp_path / "series" / name
         sample.mkdir(parents=True)
-        params = dict(description=name, law=dict(mur_over_a=0.005, kr_over_kn_a2=1e-4), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
+        params = dict(description=name, law=dataclasses.asdict(ContactLaw(mur_over_a=0.005)), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
                       loading=dict(program="consolidation"))
         (sample / "parameters.json").write_text(json.dumps(params))
         rows = [dict(stage=f"{k:02d}-load-p{q:.4g}", parent="", branch="load", pressure=q, p_star=q, p_over_kn=q / 1e5, f0=1.0,
