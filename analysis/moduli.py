@@ -73,7 +73,9 @@ def _unit_responses(b: stiffness.Bonds, n: int, cell, geometric: bool, pivot_tol
     dofs = np.concatenate([np.ravel(np.column_stack([3 * kept, 3 * kept + 1, 3 * kept + 2])), [3 * n, 3 * n + 1]])
     dofs = dofs[2:]  # hold the first kept disk's translation (the rigid translation)
     try:
-        lu = spla.splu(sp.csc_matrix(k[dofs][:, dofs]))
+        # K is symmetric (positive definite at a stable equilibrium): a symmetric ordering and diagonal
+        # pivots keep the fill-in small (N = 5600: 0.2 s and 0.8 M factor entries, against 15 s and 22 M by default)
+        lu = spla.splu(sp.csc_matrix(k[dofs][:, dofs]), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))
     except RuntimeError as e:
         raise MechanismError(f"singular stiffness matrix ({e})") from None
     pivots = np.abs(lu.U.diagonal())

@@ -92,3 +92,18 @@ def assemble(b: Bonds, n_disks: int, periodic: bool = True, geometric: bool = Fa
         length = np.hypot(b.branch[:, 0], b.branch[:, 1])
         k = k + bt_translation.T @ sp.diags(-b.fn / length) @ bt_translation
     return sp.csr_matrix(k)
+
+
+def tiled(b: Bonds, pos: np.ndarray, cell, nx: int, ny: int) -> tuple[Bonds, int, np.ndarray]:
+    """The network repeated nx x ny times in a cell nx L1 x ny L2 (a periodic packing and its tiling have the
+    same moduli): returns the bonds, the number of disks and the new cell.  pos: the disks' wrapped positions."""
+    n, cell = len(pos), np.asarray(cell, float)
+    shift = np.round((pos[b.ids[:, 0]] + b.branch - pos[b.ids[:, 1]]) / cell).astype(int)  # image of disk 2, in cells
+    ids = []
+    for tx in range(nx):
+        for ty in range(ny):
+            t2 = ((tx + shift[:, 0]) % nx) * ny + (ty + shift[:, 1]) % ny
+            ids.append(np.column_stack([b.ids[:, 0] + (tx * ny + ty) * n, b.ids[:, 1] + t2 * n]))
+    k = nx * ny
+    fields = {f: np.tile(getattr(b, f), (k, 1) if getattr(b, f).ndim == 2 else k) for f in b.__dataclass_fields__ if f != "ids"}
+    return Bonds(ids=np.vstack(ids), **fields), n * k, cell * (nx, ny)

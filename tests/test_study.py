@@ -232,3 +232,19 @@ def test_a_stage_that_cannot_equilibrate_stops_the_study_with_its_reason_on_reco
     assert failure["stage"] == "00-load-p0.01" and "not reached" in failure["message"]
     assert not (tmp_path / "summary.csv").exists()  # nothing counted as done
     O.reset()
+
+
+def test_a_tiled_packing_has_the_moduli_of_the_packing(reference):
+    """Invariant of the stiffness matrix: the 2 x 2 tiling of a periodic equilibrium state has the same B and G."""
+    import moduli
+    import stiffness
+    from state import load
+
+    out, _ = reference
+    s = load(out / "states" / "02-load-p0.01778.npz")
+    b = stiffness.bonds_of(s, 1e5, 1e5, 10.0)
+    one = moduli.solve(b, len(s.radius), s.cell)
+    big, n, cell = stiffness.tiled(b, s.pos, s.cell, 2, 2)
+    four = moduli.solve(big, n, cell)
+    assert (four.bulk, four.shear) == pytest.approx((one.bulk, one.shear), rel=1e-8)
+    assert four.n_kept == 4 * one.n_kept
