@@ -39,7 +39,6 @@ void CohPowderMat::postLoad(CohPowderMat&)
 	if (!(muR >= 0)) refuse("muR must be >= 0 (got " + str(muR) + ")");
 	if (!(eT > 0 && eT <= 1)) refuse("eT must be in (0, 1] (got " + str(eT) + ")");
 	if (!(eR > 0 && eR <= 1)) refuse("eR must be in (0, 1] (got " + str(eR) + ")");
-	if (!(krViscous >= 0)) refuse("krViscous must be >= 0 (got " + str(krViscous) + ")");
 	if (!(density > 0)) refuse("density must be > 0 (got " + str(density) + ")");
 }
 
@@ -68,7 +67,7 @@ void Ip2_CohPowderMat_CohPowderMat_CohPowderPhys::go(const shared_ptr<Material>&
 	phys->cn               = cohpowder::dampingCoefficient(mean(a.eN, b.eN), reducedMass, phys->kn);
 	const Real eT          = mean(a.eT, b.eT), eR = mean(a.eR, b.eR);
 	phys->ct               = eT < 1 ? cohpowder::dampingCoefficient(eT, reducedMass / 3, phys->ks) : 0;
-	const Real krScale = phys->kr > 0 ? phys->kr : mean(a.krViscous, b.krViscous); // the rolling viscosity's stiffness scale
+	const Real krScale = phys->kr > 0 ? phys->kr : mean(a.kr, b.kr); // the rolling viscosity's stiffness scale (no spring without RR)
 	if (eR < 1 && krScale > 0) {
 		const Real inertia1 = Body::byId(I->getId1(), scene)->state->inertia[2];
 		const Real inertia2 = Body::byId(I->getId2(), scene)->state->inertia[2];

@@ -41,17 +41,16 @@ public:
 		((Real,f0,1.,Attr::triggerPostLoad,"Adhesion :math:`F_0` [F]: the attraction of touching disks, the largest tensile force a contact carries. 0 for a cohesionless material."))
 		((Real,d0,1e-3,Attr::triggerPostLoad,"Range :math:`D_0` [L] of the adhesion, which decreases linearly from :math:`F_0` at contact to 0 at gap :math:`D_0`."))
 		((Real,eN,0.015,Attr::triggerPostLoad,"Normal restitution coefficient :math:`e_N` [-] of a binary collision without adhesion, in (0, 1]; 1 means no viscous damping."))
-		((Real,kr,10.,Attr::triggerPostLoad,"Rolling stiffness :math:`K_R` [F L / rad]; used only when :yref:`muR<CohPowderMat.muR>` > 0."))
+		((Real,kr,10.,Attr::triggerPostLoad,"Rolling stiffness :math:`K_R` [F L / rad] when :yref:`muR<CohPowderMat.muR>` > 0; with muR = 0 no rolling spring, "
+			"and kr only scales the optional rolling viscosity (:yref:`eR<CohPowderMat.eR>` < 1)."))
 		((Real,muR,0.,Attr::triggerPostLoad,"Rolling friction length :math:`\\mu_R` [L]: :math:`|\\Gamma_R| \\le \\mu_R F_N^e`. 0 switches rolling resistance off (no rolling spring is computed)."))
 		((Real,eT,1.,Attr::triggerPostLoad,"Restitution :math:`e_T` [-] of the tangential contact oscillator, in (0, 1]: a tangential viscosity "
 			":math:`-c_T\\,\\dot u_t` NOT in the paper's law (1, the default, = none). It vanishes at rest, so equilibrium states obey the paper's static law; "
 			"the compression program uses it to damp the tangential vibrations that the normal viscosity alone leaves undamped."))
 		((Real,eR,1.,Attr::triggerPostLoad,"Restitution :math:`e_R` [-] of the rolling contact oscillator, in (0, 1]: a rolling viscosity "
 			":math:`-c_R(\\omega_2-\\omega_1)` NOT in the paper's law (1, the default, = none), for the same reason as :yref:`eT<CohPowderMat.eT>`; "
-			"its coefficient scales with :math:`K_R`, or without rolling resistance with :yref:`krViscous<CohPowderMat.krViscous>`."))
-		((Real,krViscous,0.,Attr::triggerPostLoad,"Stiffness scale [F L / rad] of the rolling viscosity when there is no rolling resistance "
-			"(:math:`\\mu_R = 0`): :math:`c_R = 2\\zeta(e_R)\\sqrt{k I_1 I_2/(I_1+I_2)}` with k = krViscous; 0 (default) = no rolling viscosity "
-			"without RR.  Without it, rolling motions of a loose network without RR (no slip, no gap change) are not damped at all."))
+			"its coefficient scales with :math:`K_R`, or without rolling resistance (:math:`\\mu_R = 0`) with :yref:`kr<CohPowderMat.kr>` "
+			"(which is then no spring, only this scale: 0 = no rolling viscosity).  Without it nothing damps rolling in a network without RR."))
 		,
 		density = 4 / Mathr::PI;
 		createIndex();
@@ -113,8 +112,8 @@ public:
 		"With :math:`\\mu_R = 0` the rolling constants are 0 and no rolling spring is computed. "
 		"The optional tangential and rolling viscosities (not in the paper, off by default) use the same rule on their own oscillators: "
 		":math:`c_T = 2\\zeta(e_T)\\sqrt{K_T m_{red}/3}` (a sliding contact between two disks moves the mass :math:`m_{red}/3`, "
-		"since :math:`1/m + r^2/I = 3/m`), :math:`c_R = 2\\zeta(e_R)\\sqrt{K_R I_{red}}` (:yref:`CohPowderMat.krViscous` in place of "
-		":math:`K_R` without rolling resistance)."
+		"since :math:`1/m + r^2/I = 3/m`), :math:`c_R = 2\\zeta(e_R)\\sqrt{k I_{red}}`, k = :math:`K_R`, or :yref:`CohPowderMat.kr` "
+		"without rolling resistance (a scale, no spring)."
 	);
 	// clang-format on
 };

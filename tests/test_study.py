@@ -248,3 +248,17 @@ def test_a_tiled_packing_has_the_moduli_of_the_packing(reference):
     four = moduli.solve(big, n, cell)
     assert (four.bulk, four.shear) == pytest.approx((one.bulk, one.shear), rel=1e-8)
     assert four.n_kept == 4 * one.n_kept
+
+
+def test_an_unreadable_checkpoint_stops_the_study_with_a_clear_message(reference, tmp_path):
+    import shutil
+
+    out, _ = reference
+    folder = tmp_path / "copy"
+    shutil.copytree(out, folder)
+    summary = folder / "summary.csv"
+    summary.write_text("".join(summary.read_text().splitlines(keepends=True)[:3]))  # stages 00 and 01 done
+    (folder / "checkpoints" / "01-load-p0.01334.yade.gz").write_bytes(b"not a YADE archive")
+    with pytest.raises(StudyError, match="cannot load the checkpoint of 01-load-p0.01334"):
+        Study(tiny_row(), folder, log=lambda *a: None).run()
+    assert (folder / "failure.json").is_file()

@@ -15,7 +15,9 @@ def bonded_pair(law, e_t=1.0, e_r=1.0, kr_viscous=0.0):
     """Two equal disks (r = 0.5) bonded at the equilibrium overlap, free (no cell control)."""
     scene.periodic_cell(8.0, 8.0)
     mat = scene.material(law)
-    mat.eT, mat.eR, mat.krViscous = e_t, e_r, kr_viscous
+    mat.eT, mat.eR = e_t, e_r
+    if kr_viscous:
+        mat.kr = kr_viscous  # without RR: the rolling viscosity's scale
     scene.add_disk(3.0, 4.0, 0.5, mat)
     scene.add_disk(4.0 - 1.0 / law.kappa, 4.0, 0.5, mat)
     O.engines = scene.engines(law, 0.5)
@@ -83,8 +85,8 @@ def test_set_viscosity_gives_existing_contacts_what_new_ones_get():
 
 
 def test_without_rr_rolling_is_damped_only_by_the_rolling_viscosity_scale():
-    """No rolling spring without RR: a pure rolling motion keeps its energy, unless krViscous gives the
-    rolling viscosity a stiffness scale (then c_R = 2 zeta(e_R) sqrt(krViscous I_red))."""
+    """No rolling spring without RR: a pure rolling motion keeps its energy, unless CohPowderMat.kr gives the
+    rolling viscosity a stiffness scale (then c_R = 2 zeta(e_R) sqrt(kr I_red), and still no spring)."""
     law = ContactLaw(mu=100.0)  # mu_R = 0
     for kr_viscous, damped in [(0.0, False), (10.0, True)]:
         O.reset()

@@ -88,12 +88,15 @@ def set_pressure(p: float, loading: Loading, f0: float | None = None) -> None:
 def set_viscosity(e_t: float, e_r: float, kr_viscous: float = 0.0) -> None:
     """Tangential and rolling contact viscosities (restitutions e_t, e_r; 1 = none), in the
     material and in every existing interaction, with the Ip2 functor's rule:
-    c_T = 2 zeta(e_T) sqrt(K_T m_red / 3), c_R = 2 zeta(e_R) sqrt(K I_red), K = K_R, or
-    kr_viscous (CohPowderMat.krViscous, F a / rad) without rolling resistance."""
+    c_T = 2 zeta(e_T) sqrt(K_T m_red / 3), c_R = 2 zeta(e_R) sqrt(k I_red), k = K_R, or,
+    without rolling resistance, kr_viscous [F a / rad] (stored as CohPowderMat.kr, which
+    is then no spring, only this scale)."""
     mat = O.materials[0]
-    if (mat.eT, mat.eR, mat.krViscous) == (e_t, e_r, kr_viscous):
+    no_rr = mat.muR == 0
+    k_mat = kr_viscous if no_rr else mat.kr
+    if (mat.eT, mat.eR, mat.kr) == (e_t, e_r, k_mat):
         return
-    mat.eT, mat.eR, mat.krViscous = e_t, e_r, kr_viscous
+    mat.eT, mat.eR, mat.kr = e_t, e_r, k_mat
     for i in O.interactions:
         if not i.isReal:
             continue
@@ -101,7 +104,7 @@ def set_viscosity(e_t: float, e_r: float, kr_viscous: float = 0.0) -> None:
         p = i.phys
         m_red = s1.mass * s2.mass / (s1.mass + s2.mass)
         i_red = s1.inertia[2] * s2.inertia[2] / (s1.inertia[2] + s2.inertia[2])
-        k_roll = p.kr if p.kr > 0 else kr_viscous
+        k_roll = p.kr if p.kr > 0 else (kr_viscous if no_rr else 0.0)
         p.ct = CohPowderLaw.dampingCoefficient(e_t, m_red / 3, p.ks) if e_t < 1 else 0.0
         p.cr = CohPowderLaw.dampingCoefficient(e_r, i_red, k_roll) if e_r < 1 and k_roll > 0 else 0.0
 

@@ -219,7 +219,8 @@ class Loading:
                     the type 1 packing looser (N = 200, RR: Phi 0.620 against 0.657).
                     Both vanish at rest: equilibrium states obey the paper's static law.
     kr_viscous      without rolling resistance, the stiffness scale K / (K_N a^2) of the
-                    rolling viscosity (CohPowderMat.krViscous; with RR, K_R itself): the
+                    rolling viscosity (set as CohPowderMat.kr, which is then no spring;
+                    with RR, K_R itself): the
                     paper's RR value 1e-4.  Without RR nothing else damps rolling: at
                     N = 1400, type 1 without RR, forces stayed about 110 tolerances for
                     100 T0 after the quench, the relative motion at the contacts being pure

@@ -266,7 +266,12 @@ class Study:
     def _run_stage(self, stage: Stage) -> None:
         self.log(f"{self.row.description}: stage {stage.name} (from {stage.parent or 'the initial fluid'})")
         if stage.parent is not None:
-            O.load(str(self.checkpoint(stage.parent)))
+            try:
+                O.load(str(self.checkpoint(stage.parent)))
+            except RuntimeError as e:  # YADE's binary archives follow the classes' layout
+                raise StudyError(f"stage {stage.name}: cannot load the checkpoint of {stage.parent} ({e}): it was written by a "
+                                 f"build of YADE or of the plugin whose classes differ from this one; rerun {stage.parent} "
+                                 f"(remove its row from {self.summary}) or use the build that wrote it") from None
         iter0, time0, wall0 = O.iter, O.time, time.time()
         compression.check_time["s"] = 0.0
         try:
