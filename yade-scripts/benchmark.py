@@ -118,6 +118,19 @@ def alternate(s_a, kind_a, s_b, kind_b, steps: int, rounds: int = 3):
     return dict(a_steps_s=med(a, 0), a_updates_s=med(a, 1), b_steps_s=med(b, 0), b_updates_s=med(b, 1))
 
 
+def engine_shares(s: dict, steps: int) -> dict:
+    """Share of each engine in the time of a step (YADE's timing), on the plugin scene."""
+    build(s, "plugin")
+    O.timingEnabled = True
+    for e in O.engines:
+        e.execTime = 0
+    compression.advance(steps)
+    times = {type(e).__name__: e.execTime for e in O.engines}
+    O.timingEnabled = False
+    total = sum(times.values())
+    return {k: v / total for k, v in sorted(times.items(), key=lambda kv: -kv[1])}
+
+
 def check_and_export_shares(s: dict, loading: Loading) -> dict:
     build(s, "plugin")
     interval = max(1, round(loading.check_interval * compression.inertial_time(0.0, s["meta"]["stage"]["pressure"]) / O.dt))
@@ -227,6 +240,7 @@ def main(argv):
     side = [read_rate(q) for q in pair]
     res["threads"] = dict(n1400_one=one, n1400_two=two, n1400_ratio=two / one, n5600_one=big1, n5600_two=big2, n5600_ratio=big2 / big1)  # N and 4 N
     res["side_by_side"] = dict(alone=one, each=side, throughput_ratio=sum(side) / one)
+    res["engines"] = engine_shares(s, a.steps)
     res["check_export"] = check_and_export_shares(s, Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"}))
     res["lammps"] = lammps(s, a.steps * 5, Path(a.out) / "lammps")
     out = Path(a.out)
@@ -252,6 +266,7 @@ def markdown(r: dict) -> str:
               f"| two runs side by side, total throughput / one alone | {sb['throughput_ratio']:.2f} |",
               f"| equilibrium check, share of a check interval ({ce['check_interval_steps']} steps) | {100 * ce['check_share']:.2f} % |",
               f"| state export ({ce['export_s']:.3f} s), share of one check interval | {100 * ce['export_share_of_interval']:.2f} % (once per stage) |"]
+    lines.append("| where a step's time goes (YADE's engine timing) | " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in r["engines"].items() if v >= 0.005) + " |")
     lm = r.get("lammps")
     if lm is None:
         lines.append("| LAMMPS | not installed (apt-get install lammps) |")
