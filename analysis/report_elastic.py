@@ -9,6 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -218,20 +219,21 @@ def figure_blob_moduli(tabs: dict, df: pd.DataFrame, geometry_rows: pd.DataFrame
     if geometry_rows is None or geometry_rows.empty:
         return None
     fig, ax = plt.subplots(figsize=(5.5, 4))
-    drawn = False
+    every = []
     for sample, t in tabs.items():
         t = t[np.isclose(t.kr_over_kn_a2, law_kr_of(df, sample)) & t.bulk.notna()].set_index("stage")
         g = geometry_rows[(geometry_rows["sample"] == sample) & geometry_rows.xi.notna()]
         pts = [(r.xi, t.loc[r.stage, "bulk"]) for _, r in g.iterrows() if r.stage in t.index]
         if pts:
             ax.loglog(*zip(*pts), "o", ms=4, label=sample)
-            drawn = True
-    if not drawn:
+            every += pts
+    if not every:
         plt.close(fig)
         return None
-    x = np.array(ax.get_xlim())
-    y0 = np.exp(np.mean(np.log(ax.get_ylim())))
-    ax.loglog(x, y0 * (x / x.mean()) ** -3, "k:", lw=1, label="slope -3")
+    xi, bulk = np.log(np.array(every)).T
+    x = np.exp(np.linspace(xi.min() - 0.5, xi.max() + 0.5, 2))
+    ax.loglog(x, np.exp(bulk.mean()) * (x / np.exp(xi.mean())) ** -3, "k:", lw=1, label="slope -3 through the data's centre")
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("xi [a]")
     ax.set_ylabel("B / K_N")
     ax.legend(fontsize=7)
