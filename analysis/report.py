@@ -20,6 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -164,8 +165,7 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
             ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
     fig.tight_layout()
     path = out / "phi_vs_pressure.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 
@@ -219,8 +219,7 @@ def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
         ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()
     path = out / "coordination.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 
@@ -251,8 +250,7 @@ def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
     ax.legend(fontsize=8)
     fig.tight_layout()
     path = out / "force_pdf.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 
@@ -286,8 +284,7 @@ def figure_force_wing(df: pd.DataFrame, out: Path) -> str | None:
     ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "force_pdf_scaled.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 

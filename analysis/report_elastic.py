@@ -9,8 +9,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
+import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import moduli  # noqa: E402
@@ -62,8 +62,7 @@ def figure_moduli(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
             ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
     fig.tight_layout()
     path = out / "moduli.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 
@@ -119,8 +118,7 @@ def figure_eq17(tabs: dict, df: pd.DataFrame, out: Path) -> tuple[str | None, st
     ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "moduli_vs_zstar.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name, text
 
 
@@ -145,8 +143,7 @@ def figure_kr(tabs: dict, out: Path) -> str | None:
     ax.legend(fontsize=6)
     fig.tight_layout()
     path = out / "moduli_vs_kr.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 
@@ -184,8 +181,7 @@ def figure_eq7(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
         ax.legend(fontsize=6)
     fig.tight_layout()
     path = out / "eq7_elastic_prediction.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 
@@ -233,12 +229,10 @@ def figure_blob_moduli(tabs: dict, df: pd.DataFrame, geometry_rows: pd.DataFrame
     xi, bulk = np.log(np.array(every)).T
     x = np.exp(np.linspace(xi.min() - 0.5, xi.max() + 0.5, 2))
     ax.loglog(x, np.exp(bulk.mean()) * (x / np.exp(xi.mean())) ** -3, "k:", lw=1, label="slope -3 through the data's centre")
-    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("xi [a]")
     ax.set_ylabel("B / K_N")
     ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "bulk_vs_xi.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name

@@ -8,6 +8,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import pores  # noqa: E402
@@ -58,8 +59,7 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "scattering.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 
@@ -83,8 +83,7 @@ def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
         ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "blob_size.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 

@@ -15,6 +15,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
@@ -93,8 +94,7 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
     ax.set_yscale("symlog", linthresh=1e-4)
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(out / "error_vs_time.png", dpi=120)
-    plt.close(fig)
+    plotting.save(fig, out / "error_vs_time.png")
     return lines + ["", "![error against run time](error_vs_time.png)"]
 
 

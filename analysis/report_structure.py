@@ -14,6 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
@@ -115,8 +116,7 @@ def figure_history(df: pd.DataFrame, out: Path) -> str | None:
     ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "contact_history.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 
@@ -166,8 +166,7 @@ def figure_inverse_phi(df: pd.DataFrame, out: Path, paper) -> str | None:
     ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "inverse_phi.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    plotting.save(fig, path)
     return path.name
 
 

@@ -1,0 +1,21 @@
+"""Saving the report's figures with readable axes (narrow log ranges, tiny linear ranges)."""
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker as ticker  # noqa: E402
+
+
+def save(fig, path, dpi: int = 120) -> None:
+    """Save and close `fig`; on log axes, minor ticks lose their labels (they overlap on narrow ranges)."""
+    for ax in fig.axes:
+        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+            if scale == "log":
+                axis.set_minor_formatter(ticker.NullFormatter())
+            elif isinstance(axis.get_major_formatter(), ticker.ScalarFormatter):
+                axis.get_major_formatter().set_useOffset(False)  # plain values, no "1e-5 + 1.893" offset
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
