@@ -20,7 +20,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -29,6 +28,7 @@ import consolidation  # noqa: E402
 import coordination  # noqa: E402
 import forces  # noqa: E402
 import network  # noqa: E402
+import plotting  # noqa: E402
 import report_elastic as elastic  # noqa: E402
 import report_geometry as geometry  # noqa: E402
 import report_numerics as numerics  # noqa: E402

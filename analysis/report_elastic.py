@@ -10,12 +10,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import moduli  # noqa: E402
 import moduli_table  # noqa: E402
 import network  # noqa: E402
+import plotting  # noqa: E402
 import state as state_file  # noqa: E402
 import stiffness  # noqa: E402
 

@@ -8,9 +8,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
+import plotting  # noqa: E402
 import pores  # noqa: E402
 import scattering  # noqa: E402
 import state as state_file  # noqa: E402

@@ -15,10 +15,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
+import plotting  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "yade-scripts"))

@@ -14,7 +14,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import plotting  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
@@ -22,6 +21,7 @@ import contacts  # noqa: E402
 import coordination  # noqa: E402
 import displacement  # noqa: E402
 import forces  # noqa: E402
+import plotting  # noqa: E402
 import state as state_file  # noqa: E402
 
 #: the paper's Table IV step and Fig. 27's step, P* before and after
