@@ -124,6 +124,15 @@ def provenance(df: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def failures(results: Path) -> list[str]:
+    """Samples whose last attempt at a stage failed (their failure.json), with the message."""
+    lines = []
+    for f in sorted(Path(results).glob("*/*/failure.json")):
+        r = json.loads(f.read_text())
+        lines.append(f"- {f.parent.parent.name} / {f.parent.name}: stage {r['stage']} failed ({r.get('date', '?')}, git {r.get('git', '?')}): {r['message']}")
+    return lines or ["- none"]
+
+
 def stage_table(g: pd.DataFrame) -> str:
     lines = ["| stage | pressure | Phi | void ratio e = 1/Phi - 1 | z | z contacts | distant pairs | equilibrated | residuals force / moment / stress / kinetic (units of F1, F1 a, F1/a, F1 a) | steps | simulated [T0] | wall [s] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -339,7 +348,8 @@ def build(results: Path, out: Path) -> Path:
     if df.empty:
         parts += ["No run under results/ yet.", ""]
     else:
-        parts += ["## Samples and provenance", "", provenance(df), "",
+        parts += ["## Samples and provenance", "", provenance(df), "", "Stages that failed (the sample stopped there; its earlier states stand):", "",
+                  *failures(results), "",
                   "## Table II: solid fraction at the lowest pressure", "",
                   "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
                   "standard deviation; deviation in units of the combined error bars.", "", table_ii(df), "",

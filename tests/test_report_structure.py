@@ -63,3 +63,16 @@ def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one
     assert cells[4] == "1.00" and cells[5] == "+0.0020" and cells[6] == "+0.0020"  # wall time, Phi(0.1), Phi(1) against dt0.05
     assert "| time step c | dt0.2 | missing |" in text
     assert "| kappa | missing (its most accurate setting kappa1e6 has not run) |" in text
+
+
+def test_a_failed_stage_is_listed_with_its_message(tmp_path):
+    import json as json_
+
+    folder = tmp_path / "extremes" / "kappa1e7"
+    folder.mkdir(parents=True)
+    (folder / "failure.json").write_text(json_.dumps(dict(stage="00-load-p0.01", message="equilibrium at p = 0.01: not reached after 5 steps", git="abc")))
+    a = lattice_state(n_side=4)
+    write_sample(tmp_path / "series" / "ok", ContactLaw(), Preparation(kind="type1"), [summary_row("00-load-p0.01", 0.01, 0.785)], {"00-load-p0.01": a})
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    assert "- extremes / kappa1e7: stage 00-load-p0.01 failed" in text and "not reached after 5 steps" in text
+    assert "stopped at 00-load-p0.01" in text  # the extreme cases' table says what happened
