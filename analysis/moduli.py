@@ -11,8 +11,11 @@ Floppy modes that do not couple to the strains are eliminated before solving:
   - without rolling stiffness, disks with fewer than two contacts, recursively (a disk
     on one contact turns and swings freely about it);
   - the rigid translation of the whole packing (one disk's translation is held).
-A mechanism left after that couples to the strains (or is not one of these): it is
-reported as MechanismError, never turned into a number.
+A singular matrix left after that is reported as MechanismError, never turned into a
+number.  The eliminations are not complete: without RR a chain of three or more
+2-contact disks is floppy (3 dofs per disk, 2 constraints per contact) and is not
+eliminated, so such a network is reported even when its mechanism would not couple
+to the strains (seen on a type 1 state without RR at P* = 0.01).
 """
 from __future__ import annotations
 
@@ -80,7 +83,8 @@ def _unit_responses(b: stiffness.Bonds, n: int, cell, geometric: bool, pivot_tol
         raise MechanismError(f"singular stiffness matrix ({e})") from None
     pivots = np.abs(lu.U.diagonal())
     if pivots.min() < pivot_tol * pivots.max():
-        raise MechanismError(f"a mechanism couples to the strains (smallest pivot {pivots.min():.2e} of {pivots.max():.2e})")
+        raise MechanismError(f"singular after the eliminations (smallest pivot {pivots.min():.2e} of {pivots.max():.2e}): a mechanism, "
+                             f"coupled to the strains or missed by the eliminations (without RR, chains of 2-contact disks)")
     rhs = np.zeros((len(dofs), 2))
     rhs[-2, 0] = rhs[-1, 1] = float(cell[0] * cell[1])  # work of a unit stress increment: A Delta sigma eps
     u = np.zeros((3 * n + 2, 2))
