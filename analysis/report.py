@@ -205,25 +205,35 @@ def states_of(g: pd.DataFrame):
 
 
 def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
-    """z, z+, z-, z0 against P* for the cohesive samples (Fig. 17)."""
+    """z, z+, z-, z0 against P* for the cohesive samples (Fig. 17): mean over the samples of each case
+    (kind, RR) at each pressure, error bars the sample-to-sample standard deviation."""
     sel = df[df.kind != "cohesionless"]
     if sel.empty:
         return None
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    rows = []
     for sample, g in sel.groupby("sample"):
-        rows = [(r.p_star, r.branch, coordination.split(s, max(r.f0, r.pressure))) for r, s in states_of(g)]
-        if not rows:
-            continue
+        for r, s in states_of(g):
+            c = coordination.split(s, max(r.f0, r.pressure))
+            rows.append(dict(case=f"{KIND_LABEL[r.kind]}{' RR' if r.rr else ''}", p=round(r.p_star, 6), branch=r.branch, **c))
+    if not rows:
+        return None
+    table = pd.DataFrame(rows)
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for case, g in table.groupby("case"):
         for key, marker in (("z", "o"), ("z_plus", "^"), ("z_minus", "v"), ("z_zero", "s")):
+            colour = None
             for branch, fill in (("load", None), ("unload", "none")):
-                pts = [(p, c[key]) for p, b, c in rows if b == branch]
-                if pts:
-                    ax.plot(*zip(*pts), marker + ("-" if branch == "load" else "--"), ms=4, mfc=fill,
-                            label=f"{sample} {key}" if branch == "load" else None)
+                h = g[g.branch == branch].groupby("p")[key]
+                if not len(h):
+                    continue
+                mean, std = h.mean(), h.std().fillna(0.0)
+                bars = ax.errorbar(mean.index, mean.values, yerr=std.values, fmt=marker + ("-" if branch == "load" else "--"), ms=4, mfc=fill,
+                                   capsize=2, color=colour, label=f"{case}: {key} ({g['p'].groupby(g.branch).size().get(branch, 0)} states)" if branch == "load" else None)
+                colour = bars.lines[0].get_color()
     ax.set_xscale("log")
     ax.set_xlabel("P*")
     ax.set_ylabel("coordination per disk")
-    ax.set_title("z, z+ (compressive), z- (tensile), z0 (|N| < 1e-5 F1); open: unloading", fontsize=9)
+    ax.set_title("z, z+ (compressive), z- (tensile), z0 (|N| < 1e-5 F1); mean over samples; open: unloading", fontsize=8)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=6, ncol=2)
     fig.tight_layout()
