@@ -11,11 +11,12 @@ Floppy modes that do not couple to the strains are eliminated before solving:
   - without rolling stiffness, disks with fewer than two contacts, recursively (a disk
     on one contact turns and swings freely about it);
   - the rigid translation of the whole packing (one disk's translation is held).
-A singular matrix left after that is reported as MechanismError, never turned into a
-number.  The eliminations are not complete: without RR a chain of three or more
-2-contact disks is floppy (3 dofs per disk, 2 constraints per contact) and is not
-eliminated, so such a network is reported even when its mechanism would not couple
-to the strains (seen on a type 1 state without RR at P* = 0.01).
+These eliminations are not complete: without RR a chain of three or more 2-contact
+disks is floppy (3 dofs per disk, 2 constraints per contact).  A matrix still singular
+is solved with a small regularisation of the disks' dofs at two strengths; the result
+stands if the strains do not depend on it, and a mechanism that couples to the strains
+(its strain grows as 1 / regularisation) is reported as MechanismError, never turned
+into a number.
 """
 from __future__ import annotations
 
@@ -75,18 +76,52 @@ def _unit_responses(b: stiffness.Bonds, n: int, cell, geometric: bool, pivot_tol
     k = stiffness.assemble(bonds, n, periodic=True, geometric=geometric)
     dofs = np.concatenate([np.ravel(np.column_stack([3 * kept, 3 * kept + 1, 3 * kept + 2])), [3 * n, 3 * n + 1]])
     dofs = dofs[2:]  # hold the first kept disk's translation (the rigid translation)
-    try:
-        # K is symmetric (positive definite at a stable equilibrium): a symmetric ordering and diagonal
-        # pivots keep the fill-in small (N = 5600: 0.2 s and 0.8 M factor entries, against 15 s and 22 M by default)
-        lu = spla.splu(sp.csc_matrix(k[dofs][:, dofs]), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))
-    except RuntimeError as e:
-        raise MechanismError(f"singular stiffness matrix ({e})") from None
-    pivots = np.abs(lu.U.diagonal())
-    if pivots.min() < pivot_tol * pivots.max():
-        raise MechanismError(f"singular after the eliminations (smallest pivot {pivots.min():.2e} of {pivots.max():.2e}): a mechanism, "
-                             f"coupled to the strains or missed by the eliminations (without RR, chains of 2-contact disks)")
+    kk = sp.csc_matrix(k[dofs][:, dofs])
     rhs = np.zeros((len(dofs), 2))
     rhs[-2, 0] = rhs[-1, 1] = float(cell[0] * cell[1])  # work of a unit stress increment: A Delta sigma eps
+    try:
+        lu = _factor(kk)
+        pivots = np.abs(lu.U.diagonal())
+    except MechanismError:  # exactly singular
+        lu, pivots = None, np.array([0.0, 1.0])
+    if lu is not None and pivots.min() >= pivot_tol * pivots.max():
+        x = lu.solve(rhs)
+    else:
+        x = _regularised_solve(kk, rhs, pivots)
+    u = np.zeros((3 * n + 2, 2))
+    u[dofs] = x
+    return u, bonds, inside, kept
+
+
+def _factor(kk):
+    """LU of the symmetric matrix: a symmetric ordering and diagonal pivots keep the fill-in small
+    (N = 5600: 0.2 s and 0.8 M factor entries, against 15 s and 22 M with SuperLU's defaults)."""
+    try:
+        return spla.splu(kk, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))
+    except RuntimeError as e:
+        raise MechanismError(f"singular stiffness matrix ({e})") from None
+
+
+def _regularised_solve(kk, rhs, pivots, rel_change: float = 1e-3):
+    """Floppy modes the eliminations missed (without RR, chains of three or more 2-contact disks: 3 dofs per disk,
+    2 constraints per contact): add eps to the disks' diagonal (not the strains') at two eps a decade apart.  If they
+    do not couple to the strains, the strains do not depend on eps (to O(eps / the softest real stiffness)); if one
+    does, its strain grows as 1 / eps: MechanismError."""
+    scale = float(np.abs(kk.diagonal()).max())
+    n_dofs = kk.shape[0]
+    particles = np.ones(n_dofs)
+    particles[-2:] = 0.0
+    strains = []
+    for eps in (1e-12 * scale, 1e-13 * scale):  # small against the soft real modes of loose states (tested to converge)
+        x = _factor(sp.csc_matrix(kk + sp.diags(eps * particles))).solve(rhs)
+        strains.append(x[-2:, :])
+    change = np.abs(strains[1] - strains[0]).max() / np.abs(strains[1]).max()
+    if not np.isfinite(change) or change > rel_change:
+        raise MechanismError(f"a mechanism couples to the strains (singular matrix: smallest pivot {pivots.min():.2e} of {pivots.max():.2e}; "
+                             f"the strains change by {change:.1e} with the regularisation)")
+    return x
+
+
     u = np.zeros((3 * n + 2, 2))
     u[dofs] = lu.solve(rhs)
     return u, bonds, inside, kept

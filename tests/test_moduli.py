@@ -124,3 +124,20 @@ def test_the_energy_of_a_pressure_step_is_clapeyrons_and_shared_equally_by_a_lat
     # the normal force increments balance the pressure step: Delta P = (1 / 2A) sum Delta N l (Eq. 2)
     assert (forces[:, 0] * 1.0).sum() / (2 * cell[0] * cell[1]) == pytest.approx(1.0, rel=1e-9)
     assert moduli.carrying_fraction([1.0, 1.0, 18.0, 0.0]) == pytest.approx(2 / 3)  # 19 of 20 needs the 18 and a 1; the 0 does not count
+
+
+def test_a_floppy_loop_the_eliminations_miss_leaves_the_lattice_moduli_alone():
+    """Without RR, a loop of three 2-contact disks hung on one lattice disk has a floppy mode (9 dofs, 8 constraints)
+    that the eliminations keep; it couples to nothing, so the regularised solve gives the lattice's moduli."""
+    b, pos, cell = triangular_bonds()
+    n = len(pos)
+    loop_ids = np.array([[0, n], [n, n + 1], [n + 1, n + 2], [n + 2, 0]])
+    loop_branch = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+    m = len(loop_ids)
+    loop = stiffness.Bonds(ids=loop_ids, branch=loop_branch, normal=loop_branch, r1=np.full(m, 0.5), r2=np.full(m, 0.5),
+                           kn=np.full(m, 1e5), kt=np.full(m, 1e5), kr=np.zeros(m), fn=np.ones(m))
+    both = stiffness.Bonds(**{f: np.concatenate([getattr(b, f), getattr(loop, f)]) for f in b.__dataclass_fields__})
+    assert not moduli.floppy_disks(both, n + 3).any()  # every disk has two contacts or more
+    ref = moduli.solve(b, n, cell)
+    m_loop = moduli.solve(both, n + 3, cell)
+    assert m_loop.bulk == pytest.approx(ref.bulk, rel=1e-6) and m_loop.shear == pytest.approx(ref.shear, rel=1e-6)
