@@ -110,3 +110,16 @@ def test_set_viscosity_gives_existing_contacts_without_rr_what_new_ones_get():
     O.reset()
     new = bonded_pair(law, e_t=0.1, e_r=0.2, kr_viscous=10.0)
     assert (old.ct, old.cr) == pytest.approx((new.ct, new.cr), rel=1e-12) and old.cr > 0
+
+
+def test_the_spin_of_a_disk_without_interactions_is_stopped_and_no_other():
+    import measure
+
+    law = ContactLaw()
+    bonded_pair(law)
+    lone = scene.add_disk(6.5, 6.5, 0.25, O.materials[0])
+    td.steps(1)
+    O.bodies[lone].state.angVel = Vector3(0, 0, 0.3)
+    O.bodies[0].state.angVel = Vector3(0, 0, 0.2)
+    assert measure.stop_free_spins() == 1
+    assert O.bodies[lone].state.angVel[2] == 0 and O.bodies[0].state.angVel[2] == 0.2

@@ -203,6 +203,8 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
 
     def check():
         measure.remove_drift()
+        if loading.stop_free_spins:
+            measure.stop_free_spins()
         r = measure.current_residuals(p, f0)
         last["r"] = r
         rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))

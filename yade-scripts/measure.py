@@ -55,6 +55,27 @@ def remove_drift() -> None:
         b.state.vel = b.state.vel - drift
 
 
+def stop_free_spins() -> int:
+    """Set to zero the spin of every disk without any interaction; returns how many.
+
+    Nothing damps the spin of a rattler in free flight (no contact, no force), and
+    in cohesionless packings with RR it alone kept the kinetic energy at 40 times the
+    tolerance (N = 1400: 254 contactless disks, their spin all of the kinetic energy).
+    The spin of such a disk enters no force until it touches a neighbour.
+    """
+    engaged = set()
+    for i in O.interactions:
+        if i.isReal:
+            engaged.add(i.id1)
+            engaged.add(i.id2)
+    stopped = 0
+    for b in disks():
+        if b.id not in engaged and b.state.angVel[2] != 0:
+            b.state.angVel = type(b.state.angVel)(0, 0, 0)
+            stopped += 1
+    return stopped
+
+
 def current_residuals(pressure: float, f0: float) -> Residuals:
     """The four equilibrium residuals of section II D 1 at the 2D pressure `pressure`."""
     bs = disks()

@@ -226,6 +226,10 @@ class Loading:
                     100 T0 after the quench, the relative motion at the contacts being pure
                     rolling (rms 1.2e-4 a / T0, against 6e-8 of slip).  0: none.
     quench_time     longest time, in inertial times, before e_t and e_r are switched on.
+    stop_free_spins at every equilibrium check, set to zero the spin of disks without any
+                    interaction (measure.stop_free_spins): nothing damps it, it carries no
+                    force, and in a cohesionless packing with RR (N = 1400) the spin of
+                    254 contactless rattlers held the kinetic energy at 40 tolerances.
     tol_force, tol_moment, tol_stress, tol_kinetic
                     equilibrium tolerances of section II D 1, in units of F1,
                     F1 a, F1 / a, F1 a.
@@ -259,6 +263,7 @@ class Loading:
     e_t: float = 0.1
     e_r: float = 0.1
     kr_viscous: float = 1e-4
+    stop_free_spins: bool = True
     quench_time: float = 1000.0
     tol_force: float = 1e-5
     tol_moment: float = 1e-5
@@ -286,6 +291,7 @@ class Loading:
         _check(0 < self.e_t <= 1, f"e_t must be in (0, 1], got {self.e_t}")
         _check(0 < self.e_r <= 1, f"e_r must be in (0, 1], got {self.e_r}")
         _check(self.kr_viscous >= 0, f"kr_viscous must be >= 0, got {self.kr_viscous}")
+        _check(isinstance(self.stop_free_spins, bool), f"stop_free_spins must be True or False, got {self.stop_free_spins!r}")
         _check(self.history_at is None or self.history_at >= 0, f"history_at must be >= 0, got {self.history_at}")
         for name in ("history_interval", "tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time", "quench_time"):
             _check(getattr(self, name) > 0, f"{name} must be > 0, got {getattr(self, name)}")
