@@ -134,16 +134,24 @@ def failures(results: Path) -> list[str]:
 
 
 def stage_table(g: pd.DataFrame) -> str:
-    lines = ["| stage | pressure | Phi | void ratio e = 1/Phi - 1 | z | z contacts | distant pairs | equilibrated | residuals force / moment / stress / kinetic (units of F1, F1 a, F1/a, F1 a) | steps | simulated [T0] | wall [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| stage | pressure | Phi | void ratio e = 1/Phi - 1 | z | z contacts | distant pairs | equilibrated | residuals force / moment / stress / kinetic (units of F1, F1 a, F1/a, F1 a) | steps | simulated [T0] | wall [s] | started from |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in g.iterrows():
         p = r.p_over_kn if r.f0 == 0 else r.p_star
         unit = "P/K_N" if r.f0 == 0 else "P*"
         res = " / ".join(f"{r[k] / r.f1:.1e}" if not math.isnan(r[k]) else "-" for k in ("res_force", "res_moment", "res_stress", "res_kinetic"))
         lines.append(f"| {r.stage} | {unit} = {p:.4g} | {r.phi:.4f} | {1 / r.phi - 1:.4f} | {r.z:.3f} | {r.z_contacts:.3f} | {int(r.n_distant)} | "
                      f"{'n/a' if pd.isna(r.equilibrated) else r.equilibrated} | "
-                     f"{res} | {int(r.steps)} | {r.sim_time:.1f} | {r.wall_time_s:.0f} |")
+                     f"{res} | {int(r.steps)} | {r.sim_time:.1f} | {r.wall_time_s:.0f} | {started_from(r)} |")
     return "\n".join(lines)
+
+
+def started_from(r) -> str:
+    """Where a stage started: its parent's checkpoint, or its parent's state file rebuilt (yade-scripts/restore.py)."""
+    parent = r.get("parent")
+    if pd.isna(parent) or parent == "":
+        return "the fluid"
+    return f"{parent}, rebuilt from its state file" if r.get("start") == "state file" else str(parent)
 
 
 def figure_phi(df: pd.DataFrame, out: Path) -> str:

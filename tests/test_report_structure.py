@@ -76,3 +76,15 @@ def test_a_failed_stage_is_listed_with_its_message(tmp_path):
     text = report.build(tmp_path, tmp_path / "report").read_text()
     assert "- extremes / kappa1e7: stage 00-load-p0.01 failed" in text and "not reached after 5 steps" in text
     assert "stopped at 00-load-p0.01" in text  # the extreme cases' table says what happened
+
+
+def test_a_stage_started_from_a_rebuilt_state_file_says_so(tmp_path):
+    a = lattice_state(n_side=4)
+    rows = [summary_row("00-load-p0.01", 0.01, 0.785), dict(summary_row("01-load-p0.01334", 0.01334, 0.786), parent="00-load-p0.01", start="state file"),
+            dict(summary_row("02-load-p0.01778", 0.01778, 0.787), parent="01-load-p0.01334", start="checkpoint")]
+    write_sample(tmp_path / "series" / "t1", ContactLaw(), Preparation(kind="type1"), rows, {"00-load-p0.01": a})
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    lines = [l for l in text.splitlines() if l.startswith("| 0") and l.endswith("|")]
+    assert any(l.startswith("| 00-load-p0.01 |") and l.endswith("| the fluid |") for l in lines)
+    assert any(l.startswith("| 01-load-p0.01334 |") and l.endswith("| 00-load-p0.01, rebuilt from its state file |") for l in lines)
+    assert any(l.startswith("| 02-load-p0.01778 |") and l.endswith("| 01-load-p0.01334 |") for l in lines)

@@ -250,15 +250,94 @@ def test_a_tiled_packing_has_the_moduli_of_the_packing(reference):
     assert four.n_kept == 4 * one.n_kept
 
 
-def test_an_unreadable_checkpoint_stops_the_study_with_a_clear_message(reference, tmp_path):
+def _copy_done_to(reference, folder, stages_done=2):
     import shutil
 
     out, _ = reference
-    folder = tmp_path / "copy"
     shutil.copytree(out, folder)
     summary = folder / "summary.csv"
-    summary.write_text("".join(summary.read_text().splitlines(keepends=True)[:3]))  # stages 00 and 01 done
+    summary.write_text("".join(summary.read_text().splitlines(keepends=True)[:stages_done + 1]))
+    return folder
+
+
+def test_an_unreadable_checkpoint_without_state_file_stops_the_study_with_a_clear_message(reference, tmp_path):
+    folder = _copy_done_to(reference, tmp_path / "copy")  # stages 00 and 01 done
     (folder / "checkpoints" / "01-load-p0.01334.yade.gz").write_bytes(b"not a YADE archive")
-    with pytest.raises(StudyError, match="cannot load the checkpoint of 01-load-p0.01334"):
+    (folder / "states" / "01-load-p0.01334.npz").unlink()
+    with pytest.raises(StudyError, match="cannot load the checkpoint of 01-load-p0.01334.*no state file"):
         Study(tiny_row(), folder, log=lambda *a: None).run()
     assert (folder / "failure.json").is_file()
+
+
+def test_a_state_file_rebuilds_the_same_equilibrium(reference):
+    """The rebuilt scene has the saved interactions with the saved forces, and at the stage's
+    pressure it is at once back in equilibrium, at the same Phi."""
+    import compression
+    import export
+    import measure
+    import restore
+    from state import load
+
+    out, _ = reference
+    path = out / "states" / "02-load-p0.01778.npz"
+    saved = load(path)
+    row = tiny_row()
+    meta = restore.scene_from_state(path, row.law, row.loading)
+    m = int(len(saved.ids))
+    assert meta["restored"] == dict(restored=m, new=0, gone=0)
+    p = float(meta["stage"]["pressure"])
+    compression.set_pressure(p, row.loading)
+    O.step()
+    now = export.collect()
+    order = {tuple(k): j for j, k in enumerate(now["ids"].tolist())}
+    j = np.array([order[tuple(k)] for k in saved.ids.tolist()])
+    # a step of an equilibrated packing changes its contact forces by less than the tolerance 1e-5 F1 (F1 = F0 = 1
+    # here); tangential forces and rolling moments that restarted from zero would be off by their size, 1e-2 to 1
+    assert np.abs(saved.ft).max() > 1e-2 and np.abs(saved.rolling_moment).max() > 1e-3
+    for key in ("fn_elastic", "fn_adhesive", "ft", "rolling_moment"):
+        assert np.abs(now[key][j] - saved.arrays[key]).max() < 1e-5, key
+    # the cell restarts at rest: the dashpots miss its last affine strain rate (about 1e-7 / T0), a few tolerances
+    tol = compression.tolerances(row.loading)
+    assert max(measure.current_residuals(p, row.law.f0).ratios(tol).values()) < 5
+    # ... which the packing settles at once, where it was
+    phi = float(meta["stage"]["phi"])
+    start = O.time
+    assert compression.equilibrate(p, row.loading, "rebuilt", max_time=20.0).equilibrated(tol)
+    assert O.time - start < 20.0 and measure.solid_fraction() == pytest.approx(phi, abs=1e-6)
+
+
+def test_a_study_without_its_checkpoints_carries_on_from_its_state_files(reference, tmp_path):
+    """On another machine (no checkpoints) or another build (unreadable ones), the last state
+    file starts the next stage: not bitwise the same run (say so in the summary), the same physics."""
+    import csv
+    import shutil
+
+    out, names = reference
+    folder = _copy_done_to(reference, tmp_path / "copy", stages_done=3)
+    shutil.rmtree(folder / "checkpoints")
+    Study(tiny_row(), folder, log=lambda *a: None).run()
+    rows = {r["stage"]: r for r in csv.DictReader(open(folder / "summary.csv"))}
+    ref = {r["stage"]: r for r in csv.DictReader(open(out / "summary.csv"))}
+    assert list(rows) == names
+    assert rows["03-unload-p0.01334"]["start"] == "state file" and rows["04-unload-p0.01"]["start"] == "checkpoint"
+    for s in ("03-unload-p0.01334", "04-unload-p0.01"):
+        assert rows[s]["equilibrated"] == "True"
+        # unloading from the same equilibrium: elastic, nearly reversible (Eq. 7), the same Phi to well within
+        # the density change of one pressure step
+        assert float(rows[s]["phi"]) == pytest.approx(float(ref[s]["phi"]), abs=2e-4)
+
+
+def test_a_state_file_of_another_scene_is_refused(reference, tmp_path):
+    import restore
+
+    out, _ = reference
+    with np.load(out / "states" / "02-load-p0.01778.npz") as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["ids"] = (arrays["ids"] + 7) % len(arrays["radius"])  # the contacts of other disks
+    bad = tmp_path / "other.npz"
+    np.savez(bad, **arrays)
+    row = tiny_row()
+    with pytest.raises(restore.RestoreError, match="not a state of this study"):
+        restore.scene_from_state(bad, row.law, row.loading)
+    with pytest.raises(restore.RestoreError, match="cannot read"):
+        restore.scene_from_state(tmp_path / "missing.npz", row.law, row.loading)

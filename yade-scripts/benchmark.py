@@ -5,10 +5,12 @@
 From an equilibrated cohesionless state file (default: the study's free-s1 sample at
 P / K_N = 1e-5), a scene is rebuilt (positions, radii, velocities, cell; contacts are
 re-detected, so tangential forces restart from zero: the cost per step is what is
-measured, not the trajectory) and stepped under PeriTriaxController at the state's
+measured, not the trajectory) and stepped under the cell controller at the state's
 pressure, as in the study.  Measured, each case alternated with its reference
 three times (medians):
   - the plugin law against YADE's Law2_ScGeom_FrictPhys_CundallStrack on the same packing;
+  - the plugin's cell controller (PeriStressController2D) against YADE's PeriTriaxController
+    (the same equations and trajectory) in the same scene;
   - N, 4 N and 8 N (the state tiled 1, 2 x 2, 4 x 2 times; 1400, 5600, 11200 from the
     default state): steps and contact updates per second;
   - one against two OpenMP threads, and two runs side by side against one (subprocesses);
@@ -75,12 +77,13 @@ def tiled(s: dict, nx: int, ny: int) -> dict:
 
 
 def build(s: dict, law_kind: str) -> None:
-    """The scene of state s with the plugin law ('plugin') or YADE's linear law ('builtin')."""
+    """The scene of state s with the plugin law ('plugin'), the plugin law under YADE's
+    PeriTriaxController ('plugin-yadecell') or YADE's linear law ('builtin')."""
     law = ContactLaw(**s["meta"]["law"])
     loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
     O.reset()
     scene.periodic_cell(*s["cell"])
-    if law_kind == "plugin":
+    if law_kind in ("plugin", "plugin-yadecell"):
         mat = scene.material(law)
         O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
     else:
@@ -95,6 +98,8 @@ def build(s: dict, law_kind: str) -> None:
         b.state.vel = (float(vx), float(vy), 0.0)
     O.dt = law.time_step(loading.dt_safety, R_MIN)
     compression.set_pressure(s["meta"]["stage"]["pressure"], loading, f0=0.0)
+    if law_kind == "plugin-yadecell":  # YADE's controller, set as the plugin's
+        O.engines = [compression.reference_controller(e) if e.label == "triax" else e for e in O.engines]
     compression.advance(50)  # contacts detected, collider warmed up
 
 
@@ -223,6 +228,9 @@ def main(argv):
     print("plugin law against Law2_ScGeom_FrictPhys_CundallStrack, N = 1400 ...", flush=True)
     res["law"] = alternate(s, "plugin", s, "builtin", a.steps)
     res["law"]["cost_ratio"] = res["law"]["b_steps_s"] / res["law"]["a_steps_s"]
+    print("plugin cell controller against PeriTriaxController ...", flush=True)
+    res["cell"] = alternate(s, "plugin", s, "plugin-yadecell", a.steps)
+    res["cell"]["speedup"] = res["cell"]["a_steps_s"] / res["cell"]["b_steps_s"]
     res["sizes"] = {}
     for nx, ny in ((1, 1), (2, 2), (4, 2)):
         t = tiled(s, nx, ny)
@@ -259,6 +267,9 @@ def markdown(r: dict) -> str:
              f"| plugin law, N = {r['n']} | {law['a_steps_s']:.0f} steps/s, {law['a_updates_s']:.3g} contact updates/s |",
              f"| Law2_ScGeom_FrictPhys_CundallStrack, same packing | {law['b_steps_s']:.0f} steps/s |",
              f"| cost of the plugin / built-in law (target <= 1.15) | {law['cost_ratio']:.3f} |"]
+    if "cell" in r:
+        lines.append(f"| cell controller: PeriStressController2D / PeriTriaxController, steps per second | {r['cell']['speedup']:.3f} "
+                     f"({r['cell']['a_steps_s']:.0f} against {r['cell']['b_steps_s']:.0f}) |")
     for n, v in r["sizes"].items():
         lines.append(f"| N = {n} | {v['steps_s']:.0f} steps/s, {v['contact_updates_s']:.3g} contact updates/s |")
     lines += [f"| 2 threads / 1, N = {r['n']} | {th['n1400_ratio']:.2f} ({th['n1400_two']:.0f} against {th['n1400_one']:.0f} steps/s) |",

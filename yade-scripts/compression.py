@@ -1,9 +1,12 @@
 """The stress-controlled periodic cell and the equilibration of one stage (run inside yade).
 
-PeriTriaxController drives the two in-plane cell lengths (dynamic cell, an
-equation of motion for the strain rate), the out-of-plane length stays fixed.
-Its goal is YADE's 3D stress, tension positive: scene.yade_stress converts the
-2D pressure (force per unit length, compression positive).
+The plugin's PeriStressController2D drives the two in-plane cell lengths
+(dynamic cell, an equation of motion for the strain rate), the out-of-plane
+length stays fixed: the equations of YADE's PeriTriaxController with
+dynCell=True, without the work that branch never uses (tests/test_cell_controller.py:
+identical trajectories; `reference_controller` builds the YADE one).  Its goal is
+YADE's 3D stress, tension positive: scene.yade_stress converts the 2D pressure
+(force per unit length, compression positive).
 
 Pressures here are reduced: p = a P / F0 with a = F0 = 1, K_N = kappa.  Without
 adhesion the force unit stays a K_N / kappa, so P / K_N = p / kappa.
@@ -20,7 +23,7 @@ import math
 import time
 
 from yade import O
-from yade.wrapper import CohPowderLaw, PeriTriaxController
+from yade.wrapper import CohPowderLaw, PeriStressController2D, PeriTriaxController
 
 import history
 import measure
@@ -45,26 +48,31 @@ def inertial_time(f0: float, p: float) -> float:
     return 1.0 / math.sqrt(force)
 
 
-def controller(loading: Loading) -> PeriTriaxController:
-    """The cell controller, x and y stress-controlled, z at zero strain; idle (dead) until set_pressure."""
+def controller(loading: Loading) -> PeriStressController2D:
+    """The cell controller, x and y stress-controlled, z fixed; idle (dead) until set_pressure."""
+    return PeriStressController2D(label="triax", goal=(0, 0), maxStrainRate=(0, 0), growDamping=loading.cell_damping, dead=True)
+
+
+def reference_controller(c: PeriStressController2D) -> PeriTriaxController:
+    """YADE's PeriTriaxController set as controller c (the same equations): the reference of tests and benchmark."""
     return PeriTriaxController(
-        label="triax",
         dynCell=True,
         stressMask=0b011,
-        goal=(0, 0, 0),
-        maxStrainRate=(0, 0, 1),
-        growDamping=loading.cell_damping,
+        goal=(c.goal[0], c.goal[1], 0),
+        maxStrainRate=(c.maxStrainRate[0], c.maxStrainRate[1], 1),
+        mass=c.mass,
+        growDamping=c.growDamping,
         relStressTol=-1,  # never "goal reached": the program, not doneHook, decides
         absStressTol=-1,
-        dead=True,
+        dead=c.dead,
     )
 
 
-def the_controller() -> PeriTriaxController:
+def the_controller() -> PeriStressController2D:
     for e in O.engines:
-        if isinstance(e, PeriTriaxController):
+        if isinstance(e, PeriStressController2D):
             return e
-    raise RuntimeError("the scene has no PeriTriaxController")
+    raise RuntimeError("the scene has no PeriStressController2D")
 
 
 def current_f0() -> float:
@@ -79,8 +87,8 @@ def set_pressure(p: float, loading: Loading, f0: float | None = None) -> None:
     rate = loading.i_a / t
     m_wall = loading.cell_mass * sum(b.state.mass for b in O.bodies)
     c = the_controller()
-    c.goal = (scene.yade_stress(p), scene.yade_stress(p), 0)
-    c.maxStrainRate = (rate, rate, 1)
+    c.goal = (scene.yade_stress(p), scene.yade_stress(p))
+    c.maxStrainRate = (rate, rate)
     c.mass = m_wall / O.cell.hSize[2, 2]
     c.dead = False
 

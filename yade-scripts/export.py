@@ -6,6 +6,8 @@ positive in compression:
   cell            (2,)  L1, L2
   out_of_plane    ()    Lz of the YADE cell (for stress conversions)
   pos, vel        (N,2) disk centres (wrapped into the cell) and velocities
+  vel_fluctuation (N,2) velocities minus the cell's affine field L x (x unwrapped; restore.py
+                        needs it, absent in older files)
   radius, spin    (N,)  radii, angular velocities about z
   force, moment   (N,2), (N,) net force and moment of the last step
   ids             (M,2) rows (in the per-disk arrays) of the two disks of each interaction, in YADE's order
@@ -15,6 +17,8 @@ positive in compression:
   fn_elastic, fn_adhesive, fn_viscous, ft, rolling_moment  (M,)
   ft_viscous, rolling_viscous  (M,)  the optional tangential and rolling viscosities (0 at rest)
   sliding, rolling, contact  (M,) bool; contact False means a distant attraction
+  gap_rate        (M,)  the dashpot's last relative normal velocity (memory of the law;
+                        restore.py needs it, the analyses do not; absent in older files)
   meta            ()    JSON text: parameters and provenance given by the caller
 """
 from __future__ import annotations
@@ -46,13 +50,16 @@ def collect(meta: dict | None = None) -> dict:
         x2 = np.array(O.bodies[i.id2].state.pos) + h @ np.array(i.cellDist)
         n = i.geom.normal
         rows.append((i.id1, i.id2, *(x2 - x1)[:2], n[0], n[1], p.gap, p.fnElastic, p.fnAdhesive, p.fnViscous, p.ft, p.rollingMoment,
-                     p.isSliding, p.isRolling, p.isContact, p.ftViscous, p.rollingViscous))
-    r = np.array(rows, dtype=float).reshape(-1, 17)
+                     p.isSliding, p.isRolling, p.isContact, p.ftViscous, p.rollingViscous, p.gapRate))
+    r = np.array(rows, dtype=float).reshape(-1, 18)
+    grad = O.cell.velGrad
+    fluct = [b.state.vel - grad * b.state.pos for b in bodies]  # unwrapped positions, as YADE's affine field
     return dict(
         cell=cell,
         out_of_plane=np.array(h[2, 2]),
         pos=np.column_stack([_wrap(pos[:, 0], cell[0]), _wrap(pos[:, 1], cell[1])]) if len(pos) else pos.reshape(0, 2),
         vel=np.array([[b.state.vel[0], b.state.vel[1]] for b in bodies]).reshape(-1, 2),
+        vel_fluctuation=np.array([[u[0], u[1]] for u in fluct]).reshape(-1, 2),
         radius=np.array([b.shape.radius for b in bodies]),
         spin=np.array([b.state.angVel[2] for b in bodies]),
         force=np.array([list(O.forces.f(b.id))[:2] for b in bodies]).reshape(-1, 2),
@@ -71,6 +78,7 @@ def collect(meta: dict | None = None) -> dict:
         contact=r[:, 14].astype(bool),
         ft_viscous=r[:, 15],
         rolling_viscous=r[:, 16],
+        gap_rate=r[:, 17],
         meta=np.array(json.dumps(meta or {}, sort_keys=True)),
     )
 

@@ -204,7 +204,7 @@ class Loading:
                     type 1 samples, which the cell compresses from the fluid: at
                     N = 200 with RR, Phi = 0.641 for a cell 500 times lighter, 0.677
                     for about this one (the paper: 0.688 at N = 1400).
-    cell_damping    PeriTriaxController.growDamping of the cell's equation of motion
+    cell_damping    growDamping of the cell's equation of motion (PeriStressController2D, as PeriTriaxController)
                     (the grains themselves are not damped).
     e_t, e_r        restitutions of a tangential and a rolling contact viscosity
                     (CohPowderMat.eT, eR), NOT in the paper's law: 1 = none.  With the

@@ -67,7 +67,7 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
 #: study, but fixed so that a disk of diameter a always spans 1.25 a with it)
 VERLET_DISTANCE = 0.125
 
-#: out-of-plane cell length [a].  YADE's periodic collider and PeriTriaxController
+#: out-of-plane cell length [a].  YADE's periodic collider and the cell controllers
 #: refuse a cell shorter than 2.1 times the largest bounding-box span in any
 #: direction, z included: a disk of diameter a with the collider's default Verlet
 #: distance (half the smallest radius on each side) spans 1.25 a, so 2.1 x 1.25 =

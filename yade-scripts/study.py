@@ -14,7 +14,11 @@ failed (diverged, or not equilibrated within its time), failure.json with the
 message (removed once that stage succeeds).
 A stage is done when its summary row exists.  Every stage, resumed or not, starts
 by loading its parent's checkpoint, so an interrupted and resumed study takes the
-same steps as an uninterrupted one (bitwise on one thread).
+same steps as an uninterrupted one (bitwise on one thread).  Where the checkpoint
+is missing (another machine: checkpoints are not committed) or unreadable (a build
+whose plugin classes differ), the parent's state file is rebuilt into a scene
+instead (restore.py): the same equilibrium, not the same bits, so the stage then
+follows another trajectory; its summary row says where it started (`start`).
 
 Pressures: `pressure` is reduced, a P / F0 (force unit a K_N / kappa without
 adhesion), compression positive; the summary also gives P* and P / K_N.
@@ -38,6 +42,7 @@ import compression
 import export
 import measure
 import preparation
+import restore
 from params import pressure_ladder
 from table import Row
 
@@ -46,7 +51,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SUMMARY_COLUMNS = (
     "stage", "parent", "branch", "pressure", "p_star", "p_over_kn", "f0", "phi", "z", "z_contacts", "n_distant",
     "res_force", "res_moment", "res_stress", "res_kinetic", "f1", "equilibrated",
-    "steps", "sim_time", "wall_time_s", "check_wall_s", "iter", "cell_l1", "cell_l2", "git", "yade", "threads",
+    "steps", "sim_time", "wall_time_s", "check_wall_s", "iter", "cell_l1", "cell_l2", "git", "yade", "threads", "start",
 )
 
 
@@ -249,8 +254,9 @@ class Study:
         for stage in self.stages:
             if stage.name in done:
                 continue
-            if stage.parent is not None and not self.checkpoint(stage.parent).is_file():
-                raise StudyError(f"stage {stage.name}: the state of its parent stage {stage.parent} is missing ({self.checkpoint(stage.parent)})")
+            if stage.parent is not None and not (self.checkpoint(stage.parent).is_file() or self.state_file(stage.parent).is_file()):
+                raise StudyError(f"stage {stage.name}: the state of its parent stage {stage.parent} is missing "
+                                 f"(neither {self.checkpoint(stage.parent)} nor {self.state_file(stage.parent)})")
             try:
                 self._run_stage(stage)
             except StudyError as e:
@@ -263,15 +269,33 @@ class Study:
         self.log(f"{self.row.description}: all {len(self.stages)} stages done" if len(self.done()) == len(self.stages)
                  else f"{self.row.description}: stopped after {until}")
 
+    def _start_from(self, stage: Stage) -> str:
+        """Load the parent's checkpoint, or rebuild its state file; returns which ("" for the first stage)."""
+        if stage.parent is None:
+            return ""
+        checkpoint, state_file = self.checkpoint(stage.parent), self.state_file(stage.parent)
+        why = f"no checkpoint {checkpoint}"
+        if checkpoint.is_file():
+            try:
+                O.load(str(checkpoint))
+                return "checkpoint"
+            except RuntimeError as e:  # YADE's binary archives follow the classes' layout
+                why = (f"cannot load the checkpoint of {stage.parent} ({e}): it was written by a build of YADE or of the "
+                       f"plugin whose classes differ from this one")
+        if not state_file.is_file():
+            raise StudyError(f"stage {stage.name}: {why}, and no state file {state_file} to rebuild it from; rerun "
+                             f"{stage.parent} (remove its row from {self.summary}) or use the build that wrote it")
+        try:
+            counts = restore.scene_from_state(state_file, self.row.law, self.row.loading)["restored"]
+        except restore.RestoreError as e:
+            raise StudyError(f"stage {stage.name}: {why}; {e}") from None
+        self.log(f"  {why}: rebuilt from its state file {state_file.name} ({counts['restored']} interactions restored, "
+                 f"{counts['new']} new, {counts['gone']} contacts gone)")
+        return "state file"
+
     def _run_stage(self, stage: Stage) -> None:
         self.log(f"{self.row.description}: stage {stage.name} (from {stage.parent or 'the initial fluid'})")
-        if stage.parent is not None:
-            try:
-                O.load(str(self.checkpoint(stage.parent)))
-            except RuntimeError as e:  # YADE's binary archives follow the classes' layout
-                raise StudyError(f"stage {stage.name}: cannot load the checkpoint of {stage.parent} ({e}): it was written by a "
-                                 f"build of YADE or of the plugin whose classes differ from this one; rerun {stage.parent} "
-                                 f"(remove its row from {self.summary}) or use the build that wrote it") from None
+        start = self._start_from(stage)
         iter0, time0, wall0 = O.iter, O.time, time.time()
         compression.check_time["s"] = 0.0
         try:
@@ -282,6 +306,7 @@ class Study:
             raise StudyError(f"stage {stage.name} stopped: {e}; the last saved state is {stage.parent}") from None
         wall = time.time() - wall0
         row = self._summary_row(stage, res, O.iter - iter0, O.time - time0, wall)
+        row["start"] = start
         tmp = self.checkpoint(stage.name).with_suffix(".part.gz")
         O.save(str(tmp))
         os.replace(tmp, self.checkpoint(stage.name))

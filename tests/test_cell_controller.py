@@ -1,0 +1,56 @@
+"""The plugin's cell controller (PeriStressController2D) against YADE's PeriTriaxController."""
+import numpy as np
+import pytest
+from yade import O
+
+import compression
+import preparation
+from params import ContactLaw, Loading, Preparation
+
+
+def compress(reference: bool, steps: int = 20000):
+    """A 120-disk fluid (Phi 0.36) under P* = 0.1 from rest: the cell shrinks at its strain-rate
+    limit (I_a = 0.5, ten times the study's, and a light cell, to be quick), contacts form, the stress passes the
+    goal (the cell's equation of motion acts)."""
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
+    compression.set_pressure(0.1, loading)
+    if reference:
+        k = next(j for j, e in enumerate(O.engines) if e.label == "triax")
+        engines = list(O.engines)
+        engines[k] = compression.reference_controller(engines[k])
+        O.engines = engines
+    cell, contacts = [], []
+    for _ in range(steps // 100):
+        compression.advance(100)
+        cell.append((O.cell.hSize[0, 0], O.cell.hSize[1, 1], O.cell.velGrad[0, 0], O.cell.velGrad[1, 1]))
+        contacts.append(sum(1 for i in O.interactions if i.isReal))
+    pos = np.array([tuple(b.state.pos) for b in O.bodies])
+    return np.array(cell), np.array(contacts), pos
+
+
+def test_the_plugin_cell_follows_the_trajectory_of_yades_periTriaxController_bit_for_bit():
+    cell, contacts, pos = compress(reference=False)
+    O.reset()
+    cell_ref, contacts_ref, pos_ref = compress(reference=True)
+    assert contacts[-1] > 100 and cell[-1, 0] < 0.9 * cell[0, 0]  # the packing was compressed into contact
+    assert np.array_equal(cell, cell_ref) and np.array_equal(contacts, contacts_ref) and np.array_equal(pos, pos_ref)
+
+
+def test_the_plugin_cell_stress_is_yades_stress_and_a_collapsing_cell_is_stopped():
+    from yade import utils
+
+    compress(reference=False, steps=20000)
+    c = compression.the_controller()
+    newton = next(e for e in O.engines if e.label == "newton")
+    newton.dead = True
+    O.step()  # forces, and the controller's stress, at the positions getStress sees
+    newton.dead = False
+    O.forces.f(0, True)  # what Newton would have done: sync the force container (restore.py says why)
+    s = utils.getStress()
+    assert s[0, 0] < 0 and s[1, 1] < 0  # compressive contacts
+    assert c.stress[0] == pytest.approx(s[0, 0], rel=1e-12, abs=0) and c.stress[1] == pytest.approx(s[1, 1], rel=1e-12, abs=0)
+    c.goal = (-1e9, -1e9)  # an absurd pressure, at a strain rate the disks cannot resist: the cell shrinks through them
+    c.maxStrainRate = (50.0, 50.0)
+    with pytest.raises(RuntimeError, match="smaller than 2.1 times the largest body span|CohPowderGuard"):
+        compression.advance(100000)

@@ -1,0 +1,123 @@
+"""Rebuild a scene from its engine-free state file (run inside yade).
+
+A study resumes from its YADE checkpoints, which stay on the machine that wrote
+them (they are not committed, and a build whose plugin classes differ cannot read
+them).  The state files are committed: from one of them, `scene_from_state`
+rebuilds the same equilibrium on any machine and any build, so that a study
+carries on from its last committed stage.
+
+What is restored exactly: the cell, every disk (position, radius, velocity, spin),
+the memory of every contact (tangential force T, rolling moment Gamma_R and, in
+state files that carry it, the gap rate of the dashpot), the material, and the
+adhesion of the stage (F0 may have been switched off, section III E).  The cell
+restarts at rest, so the velocities are the saved ones minus the cell's affine
+field (`vel_fluctuation`); files older than that array give their velocities as
+they are, whose affine part, L x with x unwrapped, then shows as a relative
+velocity of the pairs across the periodic boundary (a kick of about the force
+tolerance, which the stage's equilibration absorbs).  What is recomputed: the
+geometry of the interactions, their constants (Ip2), their flags.
+The rebuild takes one step with the integrator off (the forces are computed, no
+disk moves), after which the memory is written back.  It is not bitwise the YADE
+checkpoint (the geometry's previous normals start at rest, the cell's strain rate
+at zero, O.iter and O.time anew), so the stage after it follows another trajectory
+than the one after the checkpoint would; tests/test_restore.py checks that the
+rebuilt state is the same equilibrium.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+from yade import Matrix3, O, Vector3
+
+import compression
+import preparation
+import scene
+from params import ContactLaw, Loading
+
+#: arrays a state file must hold for a rebuild
+NEEDED = ("cell", "out_of_plane", "pos", "vel", "radius", "spin", "ids", "ft", "rolling_moment", "contact")
+
+
+class RestoreError(RuntimeError):
+    """The state file cannot be turned back into a scene."""
+
+
+def read(path) -> tuple[dict, dict]:
+    """The arrays and the meta data of a state file; RestoreError if it is not one."""
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            arrays = {k: z[k] for k in z.files}
+    except (OSError, ValueError) as e:
+        raise RestoreError(f"cannot read the state file {path}: {e}") from None
+    missing = [k for k in NEEDED if k not in arrays]
+    if missing:
+        raise RestoreError(f"{path} is not a state file: missing {', '.join(missing)}")
+    meta = json.loads(str(arrays.pop("meta"))) if "meta" in arrays else {}
+    return arrays, meta
+
+
+def scene_from_state(path, law: ContactLaw, loading: Loading) -> dict:
+    """Replace the current scene by the one saved in state file `path`, with the engines of
+    the study (law, loading); returns the state's meta data."""
+    s, meta = read(path)
+    O.reset()
+    cell, lz = s["cell"], float(s["out_of_plane"])
+    scene.periodic_cell(float(cell[0]), float(cell[1]))
+    O.cell.hSize = Matrix3(float(cell[0]), 0, 0, 0, float(cell[1]), 0, 0, 0, lz)
+    mat = scene.material(law)
+    f0 = meta.get("stage", {}).get("f0")
+    if f0 is not None:
+        mat.f0 = float(f0)  # before the first step: Ip2 takes it from the material
+    for (x, y), r, (vx, vy), w in zip(s["pos"], s["radius"], s.get("vel_fluctuation", s["vel"]), s["spin"]):
+        b = O.bodies[scene.add_disk(float(x), float(y), float(r), mat)]
+        b.state.vel = Vector3(float(vx), float(vy), 0)
+        b.state.angVel = Vector3(0, 0, float(w))
+    O.engines = scene.engines(law, preparation.R_MIN, extra=[compression.controller(loading)])
+    O.dt = law.time_step(loading.dt_safety, preparation.R_MIN)
+
+    newton = next(e for e in O.engines if e.label == "newton")
+    newton.dead = True
+    O.step()  # detection, geometry and forces at rest
+    newton.dead = False
+    # Newton syncs YADE's force container, which empties its per-thread buffers; it did not
+    # run, and without this sync the next step would add this step's forces to its own
+    O.forces.f(0, True)
+    meta["restored"] = _write_memory(s, path)
+    return meta
+
+
+def _write_memory(s: dict, path) -> dict:
+    """T, Gamma_R (and the gap rate) of each saved interaction, into the rebuilt one.
+
+    Forces act on the second disk: T along t = e_z x n is the same number when the
+    two disks swap, Gamma_R about z changes sign, the gap rate n . (v2 - v1) not.
+    The saved interactions are those of the forces of the last step, the saved
+    positions one step later: a pair may touch or part in between (in a moving
+    state), and then starts as a new contact, as it would have.  More than 1% of
+    the saved contacts missing means the file is not this scene's: RestoreError.
+    Returns the counts {restored, new, gone}."""
+    saved = {(int(a), int(b)): k for k, (a, b) in enumerate(s["ids"])}
+    gap_rate = s.get("gap_rate")
+    found, new = set(), 0
+    for i in O.interactions:
+        if not i.isReal:
+            continue
+        k, sign = saved.get((i.id1, i.id2)), 1.0
+        if k is None:
+            k, sign = saved.get((i.id2, i.id1)), -1.0
+        if k is None:
+            new += 1
+            continue
+        found.add(k)
+        p = i.phys
+        p.ft = float(s["ft"][k])
+        p.rollingMoment = sign * float(s["rolling_moment"][k])
+        if gap_rate is not None:
+            p.gapRate = float(gap_rate[k])
+    gone = [k for k in range(len(s["ids"])) if k not in found and s["contact"][k]]
+    if len(gone) > 0.01 * max(1, int(np.count_nonzero(s["contact"]))):
+        a, b = s["ids"][gone[0]]
+        raise RestoreError(f"{path}: {len(gone)} of its {int(np.count_nonzero(s['contact']))} contacts (disks {a} and {b} among them) "
+                           f"are no interactions of the rebuilt scene: not a state of this study")
+    return dict(restored=len(found), new=new, gone=len(gone))
