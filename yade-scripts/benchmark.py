@@ -208,11 +208,16 @@ run {steps}
     return dict(steps_s=steps / seconds, version=text.splitlines()[0] if text else "")
 
 
+#: the parts of the benchmark, in the order they run
+PARTS = ("law", "cell", "sizes", "threads", "engines", "check", "lammps")
+
+
 def main(argv):
     p = argparse.ArgumentParser(prog="benchmark.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("state", nargs="?", default=str(DEFAULT_STATE))
     p.add_argument("--steps", type=int, default=3000)
     p.add_argument("--out", default=str(ROOT / "results" / "benchmark"))
+    p.add_argument("--only", help=f"comma-separated parts to measure ({','.join(PARTS)}); printed, no files written")
     p.add_argument("--one", help=argparse.SUPPRESS)  # internal: one plugin rate for a subprocess, tiles "NXxNY"
     a = p.parse_args(argv)
     state = Path(a.state)
@@ -222,35 +227,48 @@ def main(argv):
         build(tiled(s, nx, ny), "plugin")
         print(f"RATE {rate(a.steps)[0]}", flush=True)
         return
+    parts = set(a.only.split(",")) if a.only else set(PARTS)
+    if parts - set(PARTS):
+        raise SystemExit(f"error: --only takes some of {','.join(PARTS)}, not {','.join(sorted(parts - set(PARTS)))}")
     res = dict(state=str(state.relative_to(ROOT) if state.is_absolute() and ROOT in state.parents else state), steps=a.steps, git=git_revision(),
-               yade=yade_version(), threads=int(O.numThreads), machine_cores=os.cpu_count(), date=time.strftime("%Y-%m-%d %H:%M"),
+               yade=yade_version(), yade_threads=int(O.numThreads), machine_cores=os.cpu_count(), date=time.strftime("%Y-%m-%d %H:%M"),
                n=len(s["radius"]), load_average=os.getloadavg()[0])
-    print("plugin law against Law2_ScGeom_FrictPhys_CundallStrack, N = 1400 ...", flush=True)
-    res["law"] = alternate(s, "plugin", s, "builtin", a.steps)
-    res["law"]["cost_ratio"] = res["law"]["b_steps_s"] / res["law"]["a_steps_s"]
-    print("plugin cell controller against PeriTriaxController ...", flush=True)
-    res["cell"] = alternate(s, "plugin", s, "plugin-yadecell", a.steps)
-    res["cell"]["speedup"] = res["cell"]["a_steps_s"] / res["cell"]["b_steps_s"]
-    res["sizes"] = {}
-    for nx, ny in ((1, 1), (2, 2), (4, 2)):
-        t = tiled(s, nx, ny)
-        build(t, "plugin")
-        steps = max(300, a.steps // (nx * ny))
-        sps, ups = rate(steps)
-        res["sizes"][len(t["radius"])] = dict(steps_s=sps, contact_updates_s=ups)
-        print(f"  N = {len(t['radius'])}: {sps:.0f} steps/s, {ups:.3g} contact updates/s", flush=True)
-    print("threads and side-by-side runs (subprocesses) ...", flush=True)
-    one = read_rate(subprocess_rate(state, 1, "1x1", a.steps))
-    two = read_rate(subprocess_rate(state, 2, "1x1", a.steps))
-    big1 = read_rate(subprocess_rate(state, 1, "2x2", a.steps // 4))
-    big2 = read_rate(subprocess_rate(state, 2, "2x2", a.steps // 4))
-    pair = [subprocess_rate(state, 1, "1x1", a.steps) for _ in range(2)]
-    side = [read_rate(q) for q in pair]
-    res["threads"] = dict(n1400_one=one, n1400_two=two, n1400_ratio=two / one, n5600_one=big1, n5600_two=big2, n5600_ratio=big2 / big1)  # N and 4 N
-    res["side_by_side"] = dict(alone=one, each=side, throughput_ratio=sum(side) / one)
-    res["engines"] = engine_shares(s, a.steps)
-    res["check_export"] = check_and_export_shares(s, Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"}))
-    res["lammps"] = lammps(s, a.steps * 5, Path(a.out) / "lammps")
+    if "law" in parts:
+        print("plugin law against Law2_ScGeom_FrictPhys_CundallStrack, N = 1400 ...", flush=True)
+        res["law"] = alternate(s, "plugin", s, "builtin", a.steps)
+        res["law"]["cost_ratio"] = res["law"]["b_steps_s"] / res["law"]["a_steps_s"]
+    if "cell" in parts:
+        print("plugin cell controller against PeriTriaxController ...", flush=True)
+        res["cell"] = alternate(s, "plugin", s, "plugin-yadecell", a.steps)
+        res["cell"]["speedup"] = res["cell"]["a_steps_s"] / res["cell"]["b_steps_s"]
+    if "sizes" in parts:
+        res["sizes"] = {}
+        for nx, ny in ((1, 1), (2, 2), (4, 2)):
+            t = tiled(s, nx, ny)
+            build(t, "plugin")
+            steps = max(300, a.steps // (nx * ny))
+            sps, ups = rate(steps)
+            res["sizes"][len(t["radius"])] = dict(steps_s=sps, contact_updates_s=ups)
+            print(f"  N = {len(t['radius'])}: {sps:.0f} steps/s, {ups:.3g} contact updates/s", flush=True)
+    if "threads" in parts:
+        print("threads and side-by-side runs (subprocesses) ...", flush=True)
+        one = read_rate(subprocess_rate(state, 1, "1x1", a.steps))
+        two = read_rate(subprocess_rate(state, 2, "1x1", a.steps))
+        big1 = read_rate(subprocess_rate(state, 1, "2x2", a.steps // 4))
+        big2 = read_rate(subprocess_rate(state, 2, "2x2", a.steps // 4))
+        pair = [subprocess_rate(state, 1, "1x1", a.steps) for _ in range(2)]
+        side = [read_rate(q) for q in pair]
+        res["threads"] = dict(n1400_one=one, n1400_two=two, n1400_ratio=two / one, n5600_one=big1, n5600_two=big2, n5600_ratio=big2 / big1)  # N and 4 N
+        res["side_by_side"] = dict(alone=one, each=side, throughput_ratio=sum(side) / one)
+    if "engines" in parts:
+        res["engines"] = engine_shares(s, a.steps)
+    if "check" in parts:
+        res["check_export"] = check_and_export_shares(s, Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"}))
+    if "lammps" in parts:
+        res["lammps"] = lammps(s, a.steps * 5, Path(a.out) / "lammps")
+    if a.only:  # a partial run: printed, the committed figures left alone
+        print(markdown(res))
+        return
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     (out / "benchmark.json").write_text(json.dumps(res, indent=1) + "\n")
@@ -259,32 +277,41 @@ def main(argv):
 
 
 def markdown(r: dict) -> str:
-    law, th, sb, ce = r["law"], r["threads"], r["side_by_side"], r["check_export"]
+    """The figures of r as a table; parts not measured are left out."""
     lines = [f"# Benchmark ({r['date']}, git {r['git']}, YADE {r['yade']}, {r['machine_cores']} cores, load average "
              f"{r['load_average']:.2f} at the start: other processes share the cores)", "",
              f"State: {r['state']}; {r['steps']} steps per measurement, medians of 3 alternated rounds.", "",
-             "| measure | value |", "|---|---|",
-             f"| plugin law, N = {r['n']} | {law['a_steps_s']:.0f} steps/s, {law['a_updates_s']:.3g} contact updates/s |",
-             f"| Law2_ScGeom_FrictPhys_CundallStrack, same packing | {law['b_steps_s']:.0f} steps/s |",
-             f"| cost of the plugin / built-in law (target <= 1.15) | {law['cost_ratio']:.3f} |"]
+             "| measure | value |", "|---|---|"]
+    law = r.get("law")
+    if law:
+        lines += [f"| plugin law, N = {r['n']} | {law['a_steps_s']:.0f} steps/s, {law['a_updates_s']:.3g} contact updates/s |",
+                  f"| Law2_ScGeom_FrictPhys_CundallStrack, same packing | {law['b_steps_s']:.0f} steps/s |",
+                  f"| cost of the plugin / built-in law (target <= 1.15) | {law['cost_ratio']:.3f} |"]
     if "cell" in r:
         lines.append(f"| cell controller: PeriStressController2D / PeriTriaxController, steps per second | {r['cell']['speedup']:.3f} "
                      f"({r['cell']['a_steps_s']:.0f} against {r['cell']['b_steps_s']:.0f}) |")
-    for n, v in r["sizes"].items():
+    for n, v in r.get("sizes", {}).items():
         lines.append(f"| N = {n} | {v['steps_s']:.0f} steps/s, {v['contact_updates_s']:.3g} contact updates/s |")
-    lines += [f"| 2 threads / 1, N = {r['n']} | {th['n1400_ratio']:.2f} ({th['n1400_two']:.0f} against {th['n1400_one']:.0f} steps/s) |",
-              f"| 2 threads / 1, N = {4 * r['n']} | {th['n5600_ratio']:.2f} ({th['n5600_two']:.0f} against {th['n5600_one']:.0f} steps/s) |",
-              f"| two runs side by side, total throughput / one alone | {sb['throughput_ratio']:.2f} |",
-              f"| equilibrium check, share of a check interval ({ce['check_interval_steps']} steps) | {100 * ce['check_share']:.2f} % |",
-              f"| state export ({ce['export_s']:.3f} s), share of one check interval | {100 * ce['export_share_of_interval']:.2f} % (once per stage) |"]
-    lines.append("| where a step's time goes (YADE's engine timing) | " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in r["engines"].items() if v >= 0.005) + " |")
-    lm = r.get("lammps")
-    if lm is None:
-        lines.append("| LAMMPS | not installed (apt-get install lammps) |")
-    elif "error" in lm:
-        lines.append(f"| LAMMPS | failed: {lm['error'][-200:]} |")
-    else:
-        lines.append(f"| LAMMPS gran/hooke/history, same packing, dt, K_N | {lm['steps_s']:.0f} steps/s; ours / LAMMPS = {law['a_steps_s'] / lm['steps_s']:.2f} |")
+    th, sb = r.get("threads"), r.get("side_by_side")
+    if th:
+        lines += [f"| 2 threads / 1, N = {r['n']} | {th['n1400_ratio']:.2f} ({th['n1400_two']:.0f} against {th['n1400_one']:.0f} steps/s) |",
+                  f"| 2 threads / 1, N = {4 * r['n']} | {th['n5600_ratio']:.2f} ({th['n5600_two']:.0f} against {th['n5600_one']:.0f} steps/s) |",
+                  f"| two runs side by side, total throughput / one alone | {sb['throughput_ratio']:.2f} |"]
+    ce = r.get("check_export")
+    if ce:
+        lines += [f"| equilibrium check, share of a check interval ({ce['check_interval_steps']} steps) | {100 * ce['check_share']:.2f} % |",
+                  f"| state export ({ce['export_s']:.3f} s), share of one check interval | {100 * ce['export_share_of_interval']:.2f} % (once per stage) |"]
+    if "engines" in r:
+        lines.append("| where a step's time goes (YADE's engine timing) | " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in r["engines"].items() if v >= 0.005) + " |")
+    if "lammps" in r:
+        lm = r["lammps"]
+        if lm is None:
+            lines.append("| LAMMPS | not installed (apt-get install lammps) |")
+        elif "error" in lm:
+            lines.append(f"| LAMMPS | failed: {lm['error'][-200:]} |")
+        else:
+            ours = f"; ours / LAMMPS = {law['a_steps_s'] / lm['steps_s']:.2f}" if law else ""
+            lines.append(f"| LAMMPS gran/hooke/history, same packing, dt, K_N | {lm['steps_s']:.0f} steps/s{ours} |")
     return "\n".join(lines) + "\n"
 
 

@@ -278,6 +278,8 @@ class Study:
         if checkpoint.is_file():
             try:
                 O.load(str(checkpoint))
+                if compression.upgrade_controller():
+                    self.log(f"  {checkpoint.name}: YADE's PeriTriaxController replaced by PeriStressController2D (the same equations)")
                 return "checkpoint"
             except RuntimeError as e:  # YADE's binary archives follow the classes' layout
                 why = (f"cannot load the checkpoint of {stage.parent} ({e}): it was written by a build of YADE or of the "
