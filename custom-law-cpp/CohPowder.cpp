@@ -37,8 +37,8 @@ void CohPowderMat::postLoad(CohPowderMat&)
 	if (!(eN > 0 && eN <= 1)) refuse("eN must be in (0, 1] (got " + str(eN) + ")");
 	if (!(kr >= 0)) refuse("kr must be >= 0 (got " + str(kr) + ")");
 	if (!(muR >= 0)) refuse("muR must be >= 0 (got " + str(muR) + ")");
-	if (!(eT > 0 && eT <= 1)) refuse("eT must be in (0, 1] (got " + str(eT) + ")");
-	if (!(eR > 0 && eR <= 1)) refuse("eR must be in (0, 1] (got " + str(eR) + ")");
+	if (!(zetaT >= 0)) refuse("zetaT must be >= 0 (got " + str(zetaT) + ")");
+	if (!(zetaR >= 0)) refuse("zetaR must be >= 0 (got " + str(zetaR) + ")");
 	if (!(density > 0)) refuse("density must be > 0 (got " + str(density) + ")");
 }
 
@@ -65,13 +65,13 @@ void Ip2_CohPowderMat_CohPowderMat_CohPowderPhys::go(const shared_ptr<Material>&
 	const Real mass2       = Body::byId(I->getId2(), scene)->state->mass;
 	const Real reducedMass = mass1 * mass2 / (mass1 + mass2);
 	phys->cn               = cohpowder::dampingCoefficient(mean(a.eN, b.eN), reducedMass, phys->kn);
-	const Real eT          = mean(a.eT, b.eT), eR = mean(a.eR, b.eR);
-	phys->ct               = eT < 1 ? cohpowder::dampingCoefficient(eT, reducedMass / 3, phys->ks) : 0;
+	const Real zetaT       = mean(a.zetaT, b.zetaT), zetaR = mean(a.zetaR, b.zetaR);
+	phys->ct               = zetaT > 0 ? cohpowder::viscousCoefficient(zetaT, reducedMass / 3, phys->ks) : 0;
 	const Real krScale = phys->kr > 0 ? phys->kr : mean(a.kr, b.kr); // the rolling viscosity's stiffness scale (no spring without RR)
-	if (eR < 1 && krScale > 0) {
+	if (zetaR > 0 && krScale > 0) {
 		const Real inertia1 = Body::byId(I->getId1(), scene)->state->inertia[2];
 		const Real inertia2 = Body::byId(I->getId2(), scene)->state->inertia[2];
-		phys->cr            = cohpowder::dampingCoefficient(eR, inertia1 * inertia2 / (inertia1 + inertia2), krScale);
+		phys->cr            = cohpowder::viscousCoefficient(zetaR, inertia1 * inertia2 / (inertia1 + inertia2), krScale);
 	}
 	I->phys = phys;
 }
@@ -156,6 +156,8 @@ py::tuple CohPowderLaw::rollingMoment(Real g, Real kr, Real dtheta, Real muR, Re
 	return py::make_tuple(s.value, s.yielded);
 }
 Real CohPowderLaw::dampingCoefficient(Real eN, Real reducedMass, Real kn) { return cohpowder::dampingCoefficient(eN, reducedMass, kn); }
+Real CohPowderLaw::dampingRatio(Real e) { return cohpowder::dampingRatio(e); }
+Real CohPowderLaw::viscousCoefficient(Real zeta, Real mass, Real k) { return cohpowder::viscousCoefficient(zeta, mass, k); }
 Real CohPowderLaw::maxStiffness(Real kn, Real kt, Real kr, Real rMin) { return cohpowder::maxStiffness(kn, kt, kr, rMin); }
 Real CohPowderLaw::timeStep(Real safety, Real mMin, Real rMin, Real kn, Real kt, Real kr) { return cohpowder::timeStep(safety, mMin, rMin, kn, kt, kr); }
 

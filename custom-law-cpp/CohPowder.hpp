@@ -42,15 +42,16 @@ public:
 		((Real,d0,1e-3,Attr::triggerPostLoad,"Range :math:`D_0` [L] of the adhesion, which decreases linearly from :math:`F_0` at contact to 0 at gap :math:`D_0`."))
 		((Real,eN,0.015,Attr::triggerPostLoad,"Normal restitution coefficient :math:`e_N` [-] of a binary collision without adhesion, in (0, 1]; 1 means no viscous damping."))
 		((Real,kr,10.,Attr::triggerPostLoad,"Rolling stiffness :math:`K_R` [F L / rad] when :yref:`muR<CohPowderMat.muR>` > 0; with muR = 0 no rolling spring, "
-			"and kr only scales the optional rolling viscosity (:yref:`eR<CohPowderMat.eR>` < 1)."))
+			"and kr only scales the optional rolling viscosity (:yref:`zetaR<CohPowderMat.zetaR>` > 0)."))
 		((Real,muR,0.,Attr::triggerPostLoad,"Rolling friction length :math:`\\mu_R` [L]: :math:`|\\Gamma_R| \\le \\mu_R F_N^e`. 0 switches rolling resistance off (no rolling spring is computed)."))
-		((Real,eT,1.,Attr::triggerPostLoad,"Restitution :math:`e_T` [-] of the tangential contact oscillator, in (0, 1]: a tangential viscosity "
-			":math:`-c_T\\,\\dot u_t` NOT in the paper's law (1, the default, = none). It vanishes at rest, so equilibrium states obey the paper's static law; "
+		((Real,zetaT,0.,Attr::triggerPostLoad,"Damping ratio :math:`\\zeta_T` [-] of the tangential contact oscillator: a tangential viscosity "
+			":math:`-c_T\\,\\dot u_t`, :math:`c_T = 2\\zeta_T\\sqrt{K_T m_{red}/3}`, NOT in the paper's law (0, the default, = none; above 1 overdamped). "
+			"It vanishes at rest, so equilibrium states obey the paper's static law; "
 			"the compression program uses it to damp the tangential vibrations that the normal viscosity alone leaves undamped."))
-		((Real,eR,1.,Attr::triggerPostLoad,"Restitution :math:`e_R` [-] of the rolling contact oscillator, in (0, 1]: a rolling viscosity "
-			":math:`-c_R(\\omega_2-\\omega_1)` NOT in the paper's law (1, the default, = none), for the same reason as :yref:`eT<CohPowderMat.eT>`; "
-			"its coefficient scales with :math:`K_R`, or without rolling resistance (:math:`\\mu_R = 0`) with :yref:`kr<CohPowderMat.kr>` "
-			"(which is then no spring, only this scale: 0 = no rolling viscosity).  Without it nothing damps rolling in a network without RR."))
+		((Real,zetaR,0.,Attr::triggerPostLoad,"Damping ratio :math:`\\zeta_R` [-] of the rolling contact oscillator: a rolling viscosity "
+			":math:`-c_R(\\omega_2-\\omega_1)`, :math:`c_R = 2\\zeta_R\\sqrt{k I_1 I_2/(I_1+I_2)}`, NOT in the paper's law (0, the default, = none), "
+			"for the same reason as :yref:`zetaT<CohPowderMat.zetaT>`; :math:`k = K_R`, or without rolling resistance (:math:`\\mu_R = 0`) "
+			":yref:`kr<CohPowderMat.kr>` (which is then no spring, only this scale: 0 = no rolling viscosity).  Without it nothing damps rolling in a network without RR."))
 		,
 		density = 4 / Mathr::PI;
 		createIndex();
@@ -74,8 +75,8 @@ public:
 		((Real,f0,0.,,"Adhesion :math:`F_0` [F]."))
 		((Real,d0,0.,,"Adhesion range :math:`D_0` [L]."))
 		((Real,cn,0.,,"Normal viscous coefficient :math:`c_N` [F T/L], from :math:`e_N` and the pair's reduced mass (see ``CohPowderLaw.dampingCoefficient``)."))
-		((Real,ct,0.,,"Tangential viscous coefficient :math:`c_T` [F T/L], from :math:`e_T`, :math:`K_T` and the tangential mass :math:`m_{red}/3` of two disks; 0 = none (the paper's law)."))
-		((Real,cr,0.,,"Rolling viscous coefficient :math:`c_R` [F L T], from :math:`e_R`, :math:`K_R` and the reduced inertia :math:`I_1 I_2/(I_1+I_2)`; 0 = none (the paper's law)."))
+		((Real,ct,0.,,"Tangential viscous coefficient :math:`c_T` [F T/L], from :math:`\\zeta_T`, :math:`K_T` and the tangential mass :math:`m_{red}/3` of two disks; 0 = none (the paper's law)."))
+		((Real,cr,0.,,"Rolling viscous coefficient :math:`c_R` [F L T], from :math:`\\zeta_R`, :math:`K_R` and the reduced inertia :math:`I_1 I_2/(I_1+I_2)`; 0 = none (the paper's law)."))
 		((Real,kr,0.,,"Rolling stiffness :math:`K_R` [F L/rad]; 0 when rolling resistance is off."))
 		((Real,muR,0.,,"Rolling friction length :math:`\\mu_R` [L]; 0 when rolling resistance is off."))
 		((Real,gap,0.,Attr::readonly,"Gap :math:`h` [L] between the disk perimeters; negative when they overlap."))
@@ -138,7 +139,7 @@ public:
 		"force holds up to :math:`\\mu F_0`; T = 0 when h >= 0;\n"
 		"* rolling (Tordesillas & Stuart), only if :math:`\\mu_R > 0`: :math:`\\Gamma_R \\leftarrow \\Gamma_R - K_R(\\omega_2-\\omega_1)\\Delta t`, "
 		":math:`|\\Gamma_R| \\le \\mu_R F_N^e`; a pure moment (+ on disk 2, - on disk 1); 0 when h >= 0;\n"
-		"* optional viscosities, not in the paper (off unless :yref:`CohPowderMat.eT` or :yref:`CohPowderMat.eR` < 1), while h < 0: "
+		"* optional viscosities, not in the paper (off unless :yref:`CohPowderMat.zetaT` or :yref:`CohPowderMat.zetaR` > 0), while h < 0: "
 		":math:`T^v = -c_T\\,\\Delta u_t/\\Delta t` and :math:`\\Gamma_R^v = -c_R(\\omega_2-\\omega_1)`, added to T and "
 		":math:`\\Gamma_R` outside the Coulomb and rolling bounds (which apply to the spring parts), zero at rest.\n\n"
 		"Disk 2 receives :math:`N\\,n + T\\,t` and the torque :math:`-(r_2 + h/2)\\,T + \\Gamma_R`, disk 1 the opposite force and "
@@ -158,6 +159,8 @@ public:
 	static py::tuple tangentialForce(Real t, Real kt, Real dut, Real mu, Real fnElastic);
 	static py::tuple rollingMoment(Real g, Real kr, Real dtheta, Real muR, Real fnElastic);
 	static Real      dampingCoefficient(Real eN, Real reducedMass, Real kn);
+	static Real      dampingRatio(Real e);
+	static Real      viscousCoefficient(Real zeta, Real mass, Real k);
 	static Real      maxStiffness(Real kn, Real kt, Real kr, Real rMin);
 	static Real      timeStep(Real safety, Real mMin, Real rMin, Real kn, Real kt, Real kr);
 	// clang-format off
@@ -173,6 +176,10 @@ public:
 			"(Gamma_R, rolling) after a relative rotation increment dtheta from Gamma_R = g.").staticmethod("rollingMoment")
 		.def("dampingCoefficient",&CohPowderLaw::dampingCoefficient,(py::arg("eN"),py::arg("reducedMass"),py::arg("kn")),
 			"Viscous coefficient c_N giving restitution eN.").staticmethod("dampingCoefficient")
+		.def("dampingRatio",&CohPowderLaw::dampingRatio,(py::arg("e")),
+			"Damping ratio zeta of the oscillator of restitution e.").staticmethod("dampingRatio")
+		.def("viscousCoefficient",&CohPowderLaw::viscousCoefficient,(py::arg("zeta"),py::arg("mass"),py::arg("k")),
+			"c = 2 zeta sqrt(mass k).").staticmethod("viscousCoefficient")
 		.def("maxStiffness",&CohPowderLaw::maxStiffness,(py::arg("kn"),py::arg("kt"),py::arg("kr"),py::arg("rMin")),
 			"K_max = max(K_N, 3 K_T, 2 K_R / rMin^2) (kr = 0 without rolling resistance).").staticmethod("maxStiffness")
 		.def("timeStep",&CohPowderLaw::timeStep,(py::arg("safety"),py::arg("mMin"),py::arg("rMin"),py::arg("kn"),py::arg("kt"),py::arg("kr")),

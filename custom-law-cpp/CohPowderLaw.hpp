@@ -77,17 +77,22 @@ namespace cohpowder {
 	//! Rolling moment (Tordesillas & Stuart): |Gamma_R| <= mu_R F_N^e, Gamma_R = -K_R (relative rotation).
 	inline SpringSlider rollingMoment(Real g, Real kr, Real dtheta, Real muR, Real fnElastic) { return springSlider(g, kr, dtheta, muR * fnElastic); }
 
+	/*! Damping ratio zeta of a linear oscillator whose half period gives restitution e:
+	    e = exp(-pi zeta / sqrt(1 - zeta^2)), so zeta = -ln(e) / sqrt(pi^2 + ln^2 e) (0 for e = 1). */
+	inline Real dampingRatio(Real e)
+	{
+		const Real lnE = log(e);
+		return -lnE / sqrt(Mathr::PI * Mathr::PI + lnE * lnE);
+	}
+
+	//! Viscous coefficient of damping ratio zeta for the spring k and the mass m: c = 2 zeta sqrt(m k).
+	inline Real viscousCoefficient(Real zeta, Real mass, Real k) { return 2 * zeta * sqrt(mass * k); }
+
 	/*! Viscous coefficient c_N [F T/L] giving restitution e_N in a binary collision
 	    without adhesion, for the linear spring K_N and the pair's reduced mass:
-	    c_N = 2 zeta sqrt(m_red K_N),  zeta = -ln(e_N) / sqrt(pi^2 + ln^2 e_N),
-	    from e_N = exp(-pi zeta / sqrt(1 - zeta^2)) for the half period of the
-	    damped oscillator during which h < 0.                                  */
-	inline Real dampingCoefficient(Real eN, Real reducedMass, Real kn)
-	{
-		const Real lnE  = log(eN);
-		const Real zeta = -lnE / sqrt(Mathr::PI * Mathr::PI + lnE * lnE);
-		return 2 * zeta * sqrt(reducedMass * kn);
-	}
+	    c_N = 2 zeta sqrt(m_red K_N), zeta = dampingRatio(e_N), for the half period
+	    of the damped oscillator during which h < 0.                           */
+	inline Real dampingCoefficient(Real eN, Real reducedMass, Real kn) { return viscousCoefficient(dampingRatio(eN), reducedMass, kn); }
 
 	/*! The largest stiffness per unit mass of a contact, written as a stiffness
 	    on the smallest disk's mass (rMin its radius, inertia m rMin^2 / 2):

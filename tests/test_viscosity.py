@@ -8,14 +8,14 @@ from yade.wrapper import CohPowderLaw
 import compression
 import scene
 import twodisks as td
-from params import ContactLaw
+from params import ContactLaw, damping_ratio
 
 
 def bonded_pair(law, e_t=1.0, e_r=1.0, kr_viscous=0.0):
     """Two equal disks (r = 0.5) bonded at the equilibrium overlap, free (no cell control)."""
     scene.periodic_cell(8.0, 8.0)
     mat = scene.material(law)
-    mat.eT, mat.eR = e_t, e_r
+    mat.zetaT, mat.zetaR = damping_ratio(e_t), damping_ratio(e_r)
     if kr_viscous:
         mat.kr = kr_viscous  # without RR: the rolling viscosity's scale
     scene.add_disk(3.0, 4.0, 0.5, mat)
@@ -77,7 +77,7 @@ def test_a_rolling_oscillation_is_damped_only_with_e_r():
 def test_set_viscosity_gives_existing_contacts_what_new_ones_get():
     law = ContactLaw(mur_over_a=0.005)
     bonded_pair(law)
-    compression.set_viscosity(0.1, 0.2)
+    compression.set_viscosity(damping_ratio(0.1), damping_ratio(0.2))
     old = O.interactions[0, 1].phys
     O.reset()
     new = bonded_pair(law, e_t=0.1, e_r=0.2)
@@ -105,7 +105,7 @@ def test_without_rr_rolling_is_damped_only_by_the_rolling_viscosity_scale():
 def test_set_viscosity_gives_existing_contacts_without_rr_what_new_ones_get():
     law = ContactLaw()
     bonded_pair(law)
-    compression.set_viscosity(0.1, 0.2, 10.0)
+    compression.set_viscosity(damping_ratio(0.1), damping_ratio(0.2), 10.0)
     old = O.interactions[0, 1].phys
     O.reset()
     new = bonded_pair(law, e_t=0.1, e_r=0.2, kr_viscous=10.0)
@@ -123,3 +123,29 @@ def test_the_spin_of_a_disk_without_interactions_is_stopped_and_no_other():
     O.bodies[0].state.angVel = Vector3(0, 0, 0.2)
     assert measure.stop_free_spins() == 1
     assert O.bodies[lone].state.angVel[2] == 0 and O.bodies[0].state.angVel[2] == 0.2
+
+
+def test_the_damping_ratio_is_the_plugins_and_gives_the_restitution():
+    for e in (1e-3, 0.015, 0.1, 0.5, 0.9, 1.0):
+        assert damping_ratio(e) == CohPowderLaw.dampingRatio(e)  # the same floating-point operations
+        z = damping_ratio(e)
+        assert math.exp(-math.pi * z / math.sqrt(1 - z * z)) == pytest.approx(e, rel=1e-12)
+    assert CohPowderLaw.dampingCoefficient(0.1, 2.0, 3.0) == CohPowderLaw.viscousCoefficient(damping_ratio(0.1), 2.0, 3.0)
+
+
+def test_an_overdamped_tangential_viscosity_stops_the_oscillation_without_a_swing():
+    """zeta_T = 2 (Loading.quench_zeta): the tangential spring of a kicked bonded pair stretches once and
+    relaxes without passing through zero, at the slow rate of an overdamped oscillator, omega (zeta - sqrt(zeta^2 - 1))."""
+    law = ContactLaw(mu=100.0)
+    phys = bonded_pair(law)
+    compression.set_viscosity(2.0, 0.0)
+    O.bodies[1].state.vel = Vector3(0, 1e-4, 0)
+    td.steps(1)
+    ft = []
+    for _ in range(3000):  # down to 1e-6 of its largest: beyond, round-off
+        td.steps(1)
+        ft.append(phys.ft)
+    assert all(f * ft[-1] > 0 for f in ft)  # no swing through zero
+    m_t = O.bodies[0].state.mass / 2 / 3  # the tangential mass m_red / 3
+    slow = math.sqrt(phys.ks / m_t) * (2.0 - math.sqrt(3.0))
+    assert -math.log(ft[2999] / ft[999]) / (2000 * O.dt) == pytest.approx(slow, rel=0.02)

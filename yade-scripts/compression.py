@@ -107,18 +107,18 @@ def set_pressure(p: float, loading: Loading, f0: float | None = None) -> None:
     c.dead = False
 
 
-def set_viscosity(e_t: float, e_r: float, kr_viscous: float = 0.0) -> None:
-    """Tangential and rolling contact viscosities (restitutions e_t, e_r; 1 = none), in the
-    material and in every existing interaction, with the Ip2 functor's rule:
-    c_T = 2 zeta(e_T) sqrt(K_T m_red / 3), c_R = 2 zeta(e_R) sqrt(k I_red), k = K_R, or,
+def set_viscosity(zeta_t: float, zeta_r: float, kr_viscous: float = 0.0) -> None:
+    """Tangential and rolling contact viscosities of damping ratios zeta_t, zeta_r (0 = none),
+    in the material and in every existing interaction, with the Ip2 functor's rule:
+    c_T = 2 zeta_t sqrt(K_T m_red / 3), c_R = 2 zeta_r sqrt(k I_red), k = K_R, or,
     without rolling resistance, kr_viscous [F a / rad] (stored as CohPowderMat.kr, which
     is then no spring, only this scale)."""
     mat = O.materials[0]
     no_rr = mat.muR == 0
     k_mat = kr_viscous if no_rr else mat.kr
-    if (mat.eT, mat.eR, mat.kr) == (e_t, e_r, k_mat):
+    if (mat.zetaT, mat.zetaR, mat.kr) == (zeta_t, zeta_r, k_mat):
         return
-    mat.eT, mat.eR, mat.kr = e_t, e_r, k_mat
+    mat.zetaT, mat.zetaR, mat.kr = zeta_t, zeta_r, k_mat
     for i in O.interactions:
         if not i.isReal:
             continue
@@ -127,8 +127,8 @@ def set_viscosity(e_t: float, e_r: float, kr_viscous: float = 0.0) -> None:
         m_red = s1.mass * s2.mass / (s1.mass + s2.mass)
         i_red = s1.inertia[2] * s2.inertia[2] / (s1.inertia[2] + s2.inertia[2])
         k_roll = p.kr if p.kr > 0 else (kr_viscous if no_rr else 0.0)
-        p.ct = CohPowderLaw.dampingCoefficient(e_t, m_red / 3, p.ks) if e_t < 1 else 0.0
-        p.cr = CohPowderLaw.dampingCoefficient(e_r, i_red, k_roll) if e_r < 1 and k_roll > 0 else 0.0
+        p.ct = CohPowderLaw.viscousCoefficient(zeta_t, m_red / 3, p.ks) if zeta_t > 0 else 0.0
+        p.cr = CohPowderLaw.viscousCoefficient(zeta_r, i_red, k_roll) if zeta_r > 0 and k_roll > 0 else 0.0
 
 
 def fix_cell() -> None:
@@ -205,14 +205,15 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
 
     Two phases: the paper's law (normal viscosity only) while the packing rearranges,
     then, once it has stopped (quenchable) or after loading.quench_time, the tangential
-    and rolling viscosities e_t, e_r damp the elastic vibrations it leaves undamped.
+    and rolling viscosities (Loading.quench_damping) damp the elastic vibrations it
+    leaves undamped.
 
     max_time (inertial times; default loading.max_stage_time): NotEquilibrated then, or,
     when not strict, the residuals at that time.
     history_to: a path; the contact list is then recorded every loading.history_interval
     inertial times and written there at the end (history.ContactHistory, Fig. 28).
     """
-    set_viscosity(1.0, 1.0)  # the paper's law while the packing rearranges
+    set_viscosity(0.0, 0.0)  # the paper's law while the packing rearranges
     set_pressure(p, loading)
     tol = tolerances(loading)
     f0 = current_f0()
@@ -231,7 +232,7 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         last["r"] = r
         rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))
         if not last["quenched"] and (quenchable(r.ratios(tol), rate, loading.i_a / t) or O.iter >= quench_step):
-            set_viscosity(loading.e_t, loading.e_r, loading.kr_viscous * O.materials[0].kn)
+            set_viscosity(*loading.quench_damping(), loading.kr_viscous * O.materials[0].kn)
             last["quenched"] = True
         return r.equilibrated(tol), r
 

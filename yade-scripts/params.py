@@ -25,6 +25,13 @@ DENSITY = 4.0 / math.pi
 DT_SAFETY = 0.1
 
 
+def damping_ratio(e: float) -> float:
+    """Damping ratio zeta of the linear oscillator of restitution e: e = exp(-pi zeta / sqrt(1 - zeta^2)),
+    zeta = -ln(e) / sqrt(pi^2 + ln^2 e); the same operations as the plugin's CohPowderLaw.dampingRatio."""
+    ln_e = math.log(e)
+    return -ln_e / math.sqrt(math.pi * math.pi + ln_e * ln_e)
+
+
 class ParameterError(ValueError):
     """A parameter is unknown or out of its range."""
 
@@ -207,7 +214,8 @@ class Loading:
     cell_damping    growDamping of the cell's equation of motion (PeriStressController2D, as PeriTriaxController)
                     (the grains themselves are not damped).
     e_t, e_r        restitutions of a tangential and a rolling contact viscosity
-                    (CohPowderMat.eT, eR), NOT in the paper's law: 1 = none.  With the
+                    (CohPowderMat.zetaT, zetaR are their damping ratios), NOT in the
+                    paper's law: 1 = none.  With the
                     normal viscosity alone the vibrations of loose networks that
                     change no gap (tangential, and rolling with RR) are not damped,
                     and equilibrium is not reached (N = 200, type 1 with RR: forces
@@ -225,6 +233,11 @@ class Loading:
                     N = 1400, type 1 without RR, forces stayed about 110 tolerances for
                     100 T0 after the quench, the relative motion at the contacts being pure
                     rolling (rms 1.2e-4 a / T0, against 6e-8 of slip).  0: none.
+    quench_zeta     damping ratio of both quench viscosities, in place of those of e_t and
+                    e_r (None, the default: e_t = e_r = 0.1 give 0.59); above 1 they are
+                    overdamped, which no restitution can say (N = 200, type 2 with RR, the
+                    step P* 0.01 -> 0.0133: equilibrium after 16 T0 at 2 against 32 T0 at
+                    0.59).
     quench_time     longest time, in inertial times, before e_t and e_r are switched on.
     stop_free_spins at every equilibrium check, set to zero the spin of disks without any
                     interaction (measure.stop_free_spins): nothing damps it, it carries no
@@ -262,6 +275,7 @@ class Loading:
     cell_damping: float = 0.25
     e_t: float = 0.1
     e_r: float = 0.1
+    quench_zeta: float | None = None
     kr_viscous: float = 1e-4
     stop_free_spins: bool = True
     quench_time: float = 1000.0
@@ -290,11 +304,18 @@ class Loading:
         _check(0 <= self.cell_damping < 1, f"cell_damping must be in [0, 1), got {self.cell_damping}")
         _check(0 < self.e_t <= 1, f"e_t must be in (0, 1], got {self.e_t}")
         _check(0 < self.e_r <= 1, f"e_r must be in (0, 1], got {self.e_r}")
+        _check(self.quench_zeta is None or self.quench_zeta > 0, f"quench_zeta must be > 0 (or None), got {self.quench_zeta}")
         _check(self.kr_viscous >= 0, f"kr_viscous must be >= 0, got {self.kr_viscous}")
         _check(isinstance(self.stop_free_spins, bool), f"stop_free_spins must be True or False, got {self.stop_free_spins!r}")
         _check(self.history_at is None or self.history_at >= 0, f"history_at must be >= 0, got {self.history_at}")
         for name in ("history_interval", "tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time", "quench_time"):
             _check(getattr(self, name) > 0, f"{name} must be > 0, got {getattr(self, name)}")
+
+    def quench_damping(self) -> tuple[float, float]:
+        """(zeta_T, zeta_R) of the quench viscosities: quench_zeta, or the damping ratios of e_t, e_r."""
+        if self.quench_zeta is not None:
+            return self.quench_zeta, self.quench_zeta
+        return damping_ratio(self.e_t), damping_ratio(self.e_r)
 
     def history_pressure(self, prep: Preparation) -> float | None:
         """The pressure of the recorded loading stage (history_at), None for none."""

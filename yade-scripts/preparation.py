@@ -54,7 +54,7 @@ def maxwellian(v0: float, rng: np.random.Generator) -> None:
 def aggregate(loading: Loading, label: str = "aggregation") -> int:
     """Run in the fixed cell until one cluster remains; returns the steps taken."""
     compression.fix_cell()
-    compression.set_viscosity(1.0, 1.0)  # the paper's law: normal viscosity only
+    compression.set_viscosity(0.0, 0.0)  # the paper's law: normal viscosity only
     interval = max(1, round(loading.check_interval / O.dt))
     progress = compression.Progress(label)
     start = O.iter
