@@ -72,36 +72,55 @@ def mean_std(values):
     return float(np.mean(values)), (float(np.std(values, ddof=1)) if len(values) > 1 else None), len(values)
 
 
+#: the paper's sample size (Table II, the consolidation series)
+PAPER_N = 1400
+
+
+def sizes(df: pd.DataFrame) -> list[int]:
+    """The paper's N first, then the other sample sizes present: samples of different N are never averaged together."""
+    return [PAPER_N] + sorted(int(n) for n in set(df.n) if int(n) != PAPER_N) if len(df) else [PAPER_N]
+
+
 def table_ii(df: pd.DataFrame) -> str:
-    """Phi (and z) at the lowest pressure, per kind, with and without RR (Table II, section II C)."""
-    lines = ["| sample type | RR | samples | Phi (this work) | Phi (paper) | deviation | z (this work) | z (paper, typical) |",
-             "|---|---|---|---|---|---|---|---|"]
-    for kind, case, pressure in [("cohesionless", "cohesionless {} P/K_N=1e-5", "P/K_N = 1e-5"), ("type1", "type 1 {} P*=0.01", "P* = 0.01"),
-                                 ("type2", "type 2 {} P*=0.01", "P* = 0.01")]:
-        for rr in (False, True):
-            sel = df[(df.kind == kind) & (df.rr == rr) & (df.mur_over_a <= 0.005) & (df.v0_over_vstar == 9.5) & df.stage.str.startswith("00-load")]
-            m, s, n = mean_std(list(sel.phi))
-            ref, ref_pm = paper("Phi", case.format("RR" if rr else "noRR"))
-            zm, _, _ = mean_std(list(sel.z))
-            zref = "" if kind == "cohesionless" else f"{paper('z', 'cohesive RR P*=0.01' if rr else 'cohesive noRR P*=0.01')[0]:.1f}"
-            phi = "missing" if m is None else (f"{m:.3f} +- {s:.3f}" if s is not None else f"{m:.3f} (one sample)")
-            lines.append(f"| {KIND_LABEL[kind]} ({pressure}) | {'yes' if rr else 'no'} | {n} | {phi} | {ref:.3f}"
-                         f"{f' +- {ref_pm:.3f}' if ref_pm else ''} | {deviation(m, s, ref, ref_pm)} | {fmt(zm, 2)} | {zref} |")
+    """Phi (and z) at the lowest pressure, per kind, with and without RR (Table II, section II C); the paper's
+    N = 1400 always shown (missing where not run), other sizes where samples exist."""
+    lines = ["| sample type | RR | N | samples | Phi (this work) | Phi (paper, N = 1400) | deviation | z (this work) | z (paper, typical) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for n_disks in sizes(df):
+        for kind, case, pressure in [("cohesionless", "cohesionless {} P/K_N=1e-5", "P/K_N = 1e-5"), ("type1", "type 1 {} P*=0.01", "P* = 0.01"),
+                                     ("type2", "type 2 {} P*=0.01", "P* = 0.01")]:
+            for rr in (False, True):
+                sel = df[(df.n == n_disks) & (df.kind == kind) & (df.rr == rr) & (df.mur_over_a <= 0.005) & (df.v0_over_vstar == 9.5)
+                         & df.stage.str.startswith("00-load")] if len(df) else df
+                if n_disks != PAPER_N and not len(sel):
+                    continue
+                m, s, n = mean_std(list(sel.phi) if len(sel) else [])
+                ref, ref_pm = paper("Phi", case.format("RR" if rr else "noRR"))
+                zm, _, _ = mean_std(list(sel.z) if len(sel) else [])
+                zref = "" if kind == "cohesionless" else f"{paper('z', 'cohesive RR P*=0.01' if rr else 'cohesive noRR P*=0.01')[0]:.1f}"
+                phi = "missing" if m is None else (f"{m:.3f} +- {s:.3f}" if s is not None else f"{m:.3f} (one sample)")
+                lines.append(f"| {KIND_LABEL[kind]} ({pressure}) | {'yes' if rr else 'no'} | {n_disks} | {n} | {phi} | {ref:.3f}"
+                             f"{f' +- {ref_pm:.3f}' if ref_pm else ''} | {deviation(m, s, ref, ref_pm)} | {fmt(zm, 2)} | {zref} |")
     return "\n".join(lines)
 
 
 def phi_max(df: pd.DataFrame) -> str:
-    """Phi_max of the full consolidation cycle of type 2 samples with RR (section III B)."""
+    """Phi_max of the full consolidation cycle of type 2 samples with RR (section III B), per sample size."""
     ref, ref_pm = paper("Phi_max", "type 2 RR")
     sel = df[(df.kind == "type2") & df.rr & (df.mur_over_a == 0.005) & (df.program == "consolidation")] if len(df) else df
-    values = []
-    for sample, g in (sel.groupby("sample") if len(sel) else []):
-        if (g.branch == "unload").any() and g.stage.iloc[-1].endswith("unload-p0.01"):
-            values.append(float(g.phi.max()))
-    m, s, n = mean_std(values)
-    return (f"Phi_max of type 2 samples with RR after the full cycle to P* = 13.33 and back: "
-            f"{'missing (no finished cycle yet)' if m is None else f'{m:.4f}' + (f' +- {s:.4f}' if s else '') + f' over {n} sample(s)'}; "
-            f"paper {ref:.3f} +- {ref_pm:.3f}; deviation {deviation(m, s, ref, ref_pm)}.")
+    out = []
+    for n_disks in sizes(df):
+        values = []
+        for sample, g in (sel[sel.n == n_disks].groupby("sample") if len(sel) else []):
+            if (g.branch == "unload").any() and g.stage.iloc[-1].endswith("unload-p0.01"):
+                values.append(float(g.phi.max()))
+        if n_disks != PAPER_N and not values:
+            continue
+        m, s, n = mean_std(values)
+        out.append(f"Phi_max of type 2 samples with RR at N = {n_disks} after the full cycle to P* = 13.33 and back: "
+                   f"{'missing (no finished cycle yet)' if m is None else f'{m:.4f}' + (f' +- {s:.4f}' if s else '') + f' over {n} sample(s)'}; "
+                   f"paper (N = 1400) {ref:.3f} +- {ref_pm:.3f}; deviation {deviation(m, s, ref, ref_pm)}.")
+    return "\n\n".join(out)
 
 
 def check_share(g: pd.DataFrame) -> str:
@@ -327,8 +346,10 @@ def table_iii(df: pd.DataFrame) -> str:
         samples = loads[loads.mur_over_a == mur].groupby("sample") if len(loads) else []
         if not len(samples):
             lines.append(f"| missing | {mur:g} | 0 | missing | missing | missing | missing | missing | missing | {refs} |")
-        curves = []
+        curves, sizes_of = [], []  # the mean over samples takes the paper's N only
         for sample, g in samples:
+            if int(g.n.iloc[0]) != PAPER_N:
+                sample = f"{sample} (N = {int(g.n.iloc[0])})"
             pts = g[g.p_star >= p0 * (1 - 1e-3)]
             if len(pts) < 8:
                 lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (fewer than 8 loading states above P0* = {p0:g}) | | | | | | {refs} |")
@@ -339,10 +360,12 @@ def table_iii(df: pd.DataFrame) -> str:
                 lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (the fit of Eq. 11 did not converge) | | | | | {eq9_cell(pts, p0)} | {refs} |")
                 continue
             curves.append((pts.p_star.values, pts.phi.values))
+            sizes_of.append(int(g.n.iloc[0]))
             e = f.errors
             lines.append(f"| {sample} | {mur:g} | {len(pts)} | {f.lam:.3f} +- {e['lam']:.3f} | {f.alpha:.2f} +- {e['alpha']:.2f} | "
                          f"{f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.3f} | {f.phi_max:.4f} | {eq9_cell(pts, p0)} | {refs} |")
-        same = [c for c in curves if len(c[0]) == len(curves[0][0]) and np.allclose(c[0], curves[0][0], rtol=1e-6)] if curves else []
+        paper_n = [c for c, n in zip(curves, sizes_of) if n == PAPER_N]
+        same = [c for c in paper_n if len(c[0]) == len(paper_n[0][0]) and np.allclose(c[0], paper_n[0][0], rtol=1e-6)]
         if len(same) >= 2:
             try:
                 b = consolidation.bootstrap_eq11(same, p0)

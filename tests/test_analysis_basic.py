@@ -50,22 +50,25 @@ def test_deviation_uses_combined_error_bars_or_says_there_is_none():
     assert report.deviation(float("nan"), None, 0.524, 0.008) == "missing"
 
 
-def test_the_report_shows_missing_runs_as_missing(tmp_path):
-    sample = tmp_path / "series" / "t2RR"
-    (sample / "states").mkdir(parents=True)
-    params = dict(description="t2RR", law=dataclasses.asdict(ContactLaw(mur_over_a=0.005)), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
-                  loading=dict(program="consolidation"))
-    (sample / "parameters.json").write_text(json.dumps(params))
-    (sample / "stages.json").write_text(json.dumps([{"stage": s} for s in ("prep-aggregated", "prep-p0", "00-load-p0.01", "01-load-p0.01334")]))
+def test_the_report_shows_missing_runs_as_missing_and_never_mixes_sample_sizes(tmp_path):
     row = dict(stage="00-load-p0.01", parent="prep-p0", branch="load", pressure=0.01, p_star=0.01, p_over_kn=1e-7, f0=1.0, phi=0.53, z=3.02,
                z_contacts=3.0, n_distant=10, res_force=5e-6, res_moment=1e-7, res_stress=1e-7, res_kinetic=1e-9, f1=1.0, equilibrated=True,
                steps=1000, sim_time=10.0, wall_time_s=5.0, iter=1000, cell_l1=40.0, cell_l2=40.0, git="abc", yade="2025.2.0", threads=1)
-    pd.DataFrame([row]).to_csv(sample / "summary.csv", index=False)
+    for name, n, phi in (("t2RR", 1400, 0.53), ("t2RR-small", 300, 0.60)):
+        sample = tmp_path / "series" / name
+        (sample / "states").mkdir(parents=True)
+        params = dict(description=name, law=dataclasses.asdict(ContactLaw(mur_over_a=0.005)), preparation=dict(kind="type2", n=n, seed=1, v0_over_vstar=9.5),
+                      loading=dict(program="consolidation"))
+        (sample / "parameters.json").write_text(json.dumps(params))
+        (sample / "stages.json").write_text(json.dumps([{"stage": s} for s in ("prep-aggregated", "prep-p0", "00-load-p0.01", "01-load-p0.01334")]))
+        pd.DataFrame([dict(row, phi=phi)]).to_csv(sample / "summary.csv", index=False)
     text = report.build(tmp_path, tmp_path / "report").read_text()
-    assert "| type 2 (P* = 0.01) | yes | 1 | 0.530 (one sample) | 0.524 +- 0.008 | +0.006 (no combined error bar) | 3.02 | 3.0 |" in text
-    assert "| type 1 (P* = 0.01) | no | 0 | missing | 0.723 +- 0.001 | missing |" in text
+    assert "| type 2 (P* = 0.01) | yes | 1400 | 1 | 0.530 (one sample) | 0.524 +- 0.008 | +0.006 (no combined error bar) | 3.02 | 3.0 |" in text
+    assert "| type 2 (P* = 0.01) | yes | 300 | 1 | 0.600 (one sample) | 0.524 +- 0.008 |" in text  # its own row, not averaged in
+    assert "| type 1 (P* = 0.01) | no | 1400 | 0 | missing | 0.723 +- 0.001 | missing |" in text
+    assert "| type 1 (P* = 0.01) | no | 300 |" not in text  # other sizes only where they have samples
     assert "| 1 / 4 |" in text  # one stage done of four planned
-    assert "missing (no finished cycle yet)" in text
+    assert "at N = 1400 after the full cycle to P* = 13.33 and back: missing (no finished cycle yet)" in text
     assert (tmp_path / "report" / "phi_vs_pressure.png").is_file()
 
 

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import functools
 import json
 import math
 import os
@@ -155,13 +156,21 @@ def set_adhesion(f0: float) -> None:
 
 # --- provenance -----------------------------------------------------------------------------
 
+@functools.lru_cache(maxsize=None)
 def git_revision() -> str:
+    """The revision of the code this process runs: read once (the code is imported once; results
+    committed meanwhile must not change it), '+dirty' if the code folders differ from it."""
     try:
         rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no", "--", *CODE], capture_output=True,
+                               text=True).stdout.strip()
         return rev + ("+dirty" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+#: the folders whose changes make a revision dirty (results/ is written by the runs themselves)
+CODE = ("custom-law-cpp", "yade-scripts", "analysis", "Makefile")
 
 
 def yade_version() -> str:
@@ -214,6 +223,7 @@ class Study:
         self.stages = stages(row, self.out)
         self.by_name = {s.name: s for s in self.stages}
         self.summary = self.out / "summary.csv"
+        git_revision()  # read now, when this process's code is imported
 
     def checkpoint(self, name: str) -> Path:
         return self.out / "checkpoints" / f"{name}.yade.gz"
