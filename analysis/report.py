@@ -231,9 +231,17 @@ def states_of(g: pd.DataFrame):
             yield r, state_file.load(path)
 
 
+#: colours of the coordination numbers: those of the force networks (red compressive, green tensile, blue zero)
+COORDINATION_COLOURS = (("z", "black", "z"), ("z_plus", "tab:red", "z+ (compressive)"), ("z_minus", "tab:green", "z- (tensile)"),
+                        ("z_zero", "tab:blue", "z0 (|N| < 1e-5 F1)"))
+
+
 def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
     """z, z+, z-, z0 against P* for the cohesive samples (Fig. 17): mean over the samples of each case
-    (kind, RR) at each pressure, error bars the sample-to-sample standard deviation."""
+    (kind, RR, N) at each pressure, error bars the sample-to-sample standard deviation; a colour per
+    number, a marker per case."""
+    from matplotlib.lines import Line2D
+
     sel = df[df.kind != "cohesionless"]
     if sel.empty:
         return None
@@ -241,28 +249,32 @@ def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
     for sample, g in sel.groupby("sample"):
         for r, s in states_of(g):
             c = coordination.split(s, max(r.f0, r.pressure))
-            rows.append(dict(case=f"{KIND_LABEL[r.kind]}{' RR' if r.rr else ''}", p=round(r.p_star, 6), branch=r.branch, **c))
+            rows.append(dict(case=f"{KIND_LABEL[r.kind]}{' RR' if r.rr else ''}, N = {int(r.n)}", sample=sample, p=round(r.p_star, 6),
+                             branch=r.branch, **c))
     if not rows:
         return None
     table = pd.DataFrame(rows)
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    for case, g in table.groupby("case"):
-        for key, marker in (("z", "o"), ("z_plus", "^"), ("z_minus", "v"), ("z_zero", "s")):
-            colour = None
-            for branch, fill in (("load", None), ("unload", "none")):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    markers = "osD^vP"
+    cases = []
+    for k, (case, g) in enumerate(table.groupby("case")):
+        marker = markers[k % len(markers)]
+        cases.append(Line2D([], [], color="grey", marker=marker, ls="-", ms=4, label=f"{case} ({g['sample'].nunique()} sample(s))"))
+        for key, colour, _ in COORDINATION_COLOURS:
+            for branch, fill, line in (("load", colour, "-"), ("unload", "none", "--")):
                 h = g[g.branch == branch].groupby("p")[key]
                 if not len(h):
                     continue
                 mean, std = h.mean(), h.std().fillna(0.0)
-                bars = ax.errorbar(mean.index, mean.values, yerr=std.values, fmt=marker + ("-" if branch == "load" else "--"), ms=4, mfc=fill,
-                                   capsize=2, color=colour, label=f"{case}: {key} ({g['p'].groupby(g.branch).size().get(branch, 0)} states)" if branch == "load" else None)
-                colour = bars.lines[0].get_color()
+                ax.errorbar(mean.index, mean.values, yerr=std.values, fmt=marker + line, ms=4, mfc=fill, capsize=2, color=colour, lw=1)
     ax.set_xscale("log")
     ax.set_xlabel("P*")
     ax.set_ylabel("coordination per disk")
-    ax.set_title("z, z+ (compressive), z- (tensile), z0 (|N| < 1e-5 F1); mean over samples; open: unloading", fontsize=8)
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=6, ncol=2)
+    ax.set_title("Fig. 17: mean over samples; filled and solid: loading, open and dashed: unloading", fontsize=8)
+    numbers = [Line2D([], [], color=c, lw=2, label=label) for _, c, label in COORDINATION_COLOURS]
+    first = ax.legend(handles=numbers, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="number", title_fontsize=7)
+    ax.add_artist(first)
+    ax.legend(handles=cases, fontsize=7, loc="lower left", bbox_to_anchor=(1.01, 0.0), title="case", title_fontsize=7)
     fig.tight_layout()
     path = out / "coordination.png"
     plotting.save(fig, path)

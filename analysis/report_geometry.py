@@ -29,25 +29,30 @@ def measure(df: pd.DataFrame) -> pd.DataFrame:
         s = state_file.load(path)
         sc = scattering.of_state(s)
         po = pores.of_state(s)
-        rows.append(dict(sample=r["sample"], kind=r.kind, rr=r.rr, stage=r.stage, p_star=r.p_star, phi=r.phi, d_f_slope=sc.get("d_f_slope", np.nan), d_f_fit=sc.get("d_f", np.nan),
+        rows.append(dict(sample=r["sample"], n=int(r.n), kind=r.kind, rr=r.rr, stage=r.stage, p_star=r.p_star, phi=r.phi, d_f_slope=sc.get("d_f_slope", np.nan), d_f_fit=sc.get("d_f", np.nan),
                          xi=sc.get("xi", np.nan), xi_err=sc.get("xi_err", np.nan), note=sc.get("error", ""), xi_prime=po["xi_prime"],
                          pores=po["pores"], spanning=po["spanning"], k=sc["k"], i=sc["i"]))
     return pd.DataFrame(rows)
 
 
 def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
-    """I(k) at the pressures of Fig. 15, averaged over the type 2 samples with RR that have them."""
+    """I(k) at the pressures of Fig. 15, averaged over the type 2 samples with RR of each size that have
+    them (each sample's I(k) interpolated, in log-log, on the k bins of the first: their cells differ);
+    the paper's N = 1400 solid, other sizes dashed."""
     g = g[(g.kind == "type2") & g.rr]
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
     drawn = False
-    for p in FIG15_PRESSURES:
-        sel = g[(g.p_star == 0) if p == 0 else ((g.p_star / p - 1).abs() < 2e-3)]
-        if sel.empty:
-            continue
-        k = sel.k.iloc[0]
-        same = [i for kk, i in zip(sel.k, sel.i) if len(kk) == len(k) and np.allclose(kk, k)]
-        ax.loglog(k, np.mean(same, axis=0), "o-", ms=3, label=f"P* = {p:g} ({len(same)} state(s))")
-        drawn = True
+    colours = dict(zip(FIG15_PRESSURES, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
+    for n in sorted(set(g.n), key=lambda n: (n != 1400, n)):
+        for p in FIG15_PRESSURES:
+            sel = g[(g.n == n) & ((g.p_star == 0) if p == 0 else ((g.p_star / p - 1).abs() < 2e-3))]
+            if sel.empty:
+                continue
+            k = sel.k.iloc[0]
+            curves = [np.exp(np.interp(np.log(k), np.log(kk), np.log(i))) for kk, i in zip(sel.k, sel.i)]
+            ax.loglog(k, np.mean(curves, axis=0), "o-" if n == 1400 else "s--", ms=3, color=colours[p], lw=1,
+                      label=f"P* = {p:g}, N = {n} ({len(curves)} sample(s))")
+            drawn = True
     if not drawn:
         plt.close(fig)
         return None
@@ -55,7 +60,7 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     ax.text(2 * np.pi, ax.get_ylim()[0], " 2 pi / a", fontsize=7, color="0.4")
     ax.set_xlabel("k [1 / a]")
     ax.set_ylabel("I(k) = |chi(k)|^2 / A  [a^2]")
-    ax.set_title("type 2 samples with RR", fontsize=9)
+    ax.set_title("Fig. 15: type 2 samples with RR", fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "scattering.png"
