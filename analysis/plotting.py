@@ -9,11 +9,16 @@ import matplotlib.ticker as ticker  # noqa: E402
 
 
 def save(fig, path, dpi: int = 120) -> None:
-    """Save and close `fig`; on log axes, minor ticks lose their labels (they overlap on narrow ranges)."""
+    """Save and close `fig`; on log axes, minor ticks lose their labels (they overlap on wide ranges), except
+    on an axis with no power of ten inside its range, whose only labels they are."""
+    import math
+
     for ax in fig.axes:
-        for axis, scale in ((ax.xaxis, ax.get_xscale()), (ax.yaxis, ax.get_yscale())):
+        for axis, scale, limits in ((ax.xaxis, ax.get_xscale(), ax.get_xlim()), (ax.yaxis, ax.get_yscale(), ax.get_ylim())):
             if scale == "log":
-                axis.set_minor_formatter(ticker.NullFormatter())
+                lo, hi = sorted(limits)
+                no_decade = lo > 0 and math.floor(math.log10(hi)) == math.floor(math.log10(lo))
+                axis.set_minor_formatter(ticker.FormatStrFormatter("%g") if no_decade else ticker.NullFormatter())
             elif isinstance(axis.get_major_formatter(), ticker.ScalarFormatter):
                 axis.get_major_formatter().set_useOffset(False)  # plain values, no "1e-5 + 1.893" offset
     fig.tight_layout()

@@ -73,8 +73,13 @@ def test_a_failed_stage_is_listed_with_its_message(tmp_path):
     (folder / "failure.json").write_text(json_.dumps(dict(stage="00-load-p0.01", message="equilibrium at p = 0.01: not reached after 5 steps", git="abc")))
     a = lattice_state(n_side=4)
     write_sample(tmp_path / "series" / "ok", ContactLaw(), Preparation(kind="type1"), [summary_row("00-load-p0.01", 0.01, 0.785)], {"00-load-p0.01": a})
+    write_sample(tmp_path / "extremes" / "kappa1e3", ContactLaw(kappa=1e3), Preparation(kind="type1", n=200), [summary_row("00-load-p0.01", 0.01, 0.6)],
+                 {"00-load-p0.01": a})
     text = report.build(tmp_path, tmp_path / "report").read_text()
     assert "- extremes / kappa1e7: stage 00-load-p0.01 failed" in text and "not reached after 5 steps" in text
+    # the numerical studies stay out of the comparison with the paper
+    assert "| type 1 (P* = 0.01) | no | 1400 | 1 | 0.785 (one sample) |" in text and "| type 1 (P* = 0.01) | no | 200 |" not in text
+    assert "| extremes | kappa1e3 |" in text  # but not out of the provenance
     assert "stopped at 00-load-p0.01" in text  # the extreme cases' table says what happened
 
 
