@@ -20,7 +20,7 @@ The rebuild takes one step with the integrator off (the forces are computed, no
 disk moves), after which the memory is written back.  It is not bitwise the YADE
 checkpoint (the geometry's previous normals start at rest, the cell's strain rate
 at zero, O.iter and O.time anew), so the stage after it follows another trajectory
-than the one after the checkpoint would; tests/test_restore.py checks that the
+than the one after the checkpoint would; tests/test_study.py checks that the
 rebuilt state is the same equilibrium.
 """
 from __future__ import annotations
