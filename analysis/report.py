@@ -209,10 +209,10 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
 
 
 def network_pictures(df: pd.DataFrame, out: Path) -> list[str]:
-    """Force networks (Figs. 2-4) of each sample at its lowest pressure and at its last finished stage."""
+    """Force networks (Figs. 2-4) of each sample at P = 0 (type 2), at its lowest pressure and at its last finished stage."""
     lines = []
     for (study, sample), g in df.groupby(["study", "sample"], sort=True):
-        picks = [r for _, r in g[g.stage.str.startswith("00-load")].iterrows()] + [g.iloc[-1]]
+        picks = [r for _, r in g[(g.stage == "prep-p0") | g.stage.str.startswith("00-load")].iterrows()] + [g.iloc[-1]]
         for r in {r.stage: r for r in picks}.values():
             path = Path(r.folder) / "states" / f"{r.stage}.npz"
             if not path.is_file():
@@ -468,7 +468,11 @@ def build(results: Path, out: Path) -> Path:
             parts += [f"### {study} / {sample}", "", stage_table(g), "", "Microstructure of the same states:", "",
                       *structure.microstructure_table(g), ""]
     path = out / "report.md"
-    path.write_text("\n".join(parts) + "\n")
+    text = "\n".join(parts) + "\n"
+    path.write_text(text)
+    for png in out.glob("*.png"):  # figures of an earlier build that this one no longer shows
+        if f"({png.name})" not in text:
+            png.unlink()
     return path
 
 
