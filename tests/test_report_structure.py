@@ -88,7 +88,10 @@ def test_a_stage_started_from_a_rebuilt_state_file_says_so(tmp_path):
     rows = [summary_row("00-load-p0.01", 0.01, 0.785), dict(summary_row("01-load-p0.01334", 0.01334, 0.786), parent="00-load-p0.01", start="state file"),
             dict(summary_row("02-load-p0.01778", 0.01778, 0.787), parent="01-load-p0.01334", start="checkpoint")]
     write_sample(tmp_path / "series" / "t1", ContactLaw(), Preparation(kind="type1"), rows, {"00-load-p0.01": a})
+    (tmp_path / "report").mkdir()
+    (tmp_path / "report" / "network_gone_00-load-p0.01.png").write_bytes(b"an earlier build's figure")
     text = report.build(tmp_path, tmp_path / "report").read_text()
+    assert not (tmp_path / "report" / "network_gone_00-load-p0.01.png").exists() and (tmp_path / "report" / "phi_vs_pressure.png").is_file()
     lines = [l for l in text.splitlines() if l.startswith("| 0") and l.endswith("|")]
     assert any(l.startswith("| 00-load-p0.01 |") and l.endswith("| the fluid |") for l in lines)
     assert any(l.startswith("| 01-load-p0.01334 |") and l.endswith("| 00-load-p0.01, rebuilt from its state file |") for l in lines)
