@@ -73,7 +73,7 @@ def mean_std(values):
 
 
 #: studies of the numerics (issue 6), left out of the physics sections (their own sections and the provenance show them)
-NUMERICS_STUDIES = ("extremes", "error-vs-time")
+NUMERICS_STUDIES = ("extremes", "error-vs-time", "quench-zeta")
 
 #: the paper's sample size (Table II, the consolidation series)
 PAPER_N = 1400
@@ -457,7 +457,7 @@ def build(results: Path, out: Path) -> Path:
         parts += ["## Samples and provenance", "", provenance(every), "", "Stages that failed (the sample stopped there; its earlier states stand):", "",
                   *failures(results), ""]
         if df.empty:
-            parts += ["No sample outside the numerical studies (extremes, error-vs-time) yet.", ""]
+            parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:
             parts += physics_sections(df, out)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
