@@ -30,14 +30,21 @@ def fluid_scene(law: ContactLaw, prep: Preparation, loading: Loading) -> np.rand
     """Build the scene: fluid, material, engines (cell controller idle), time step. Returns the rng for what follows."""
     rng = np.random.default_rng(prep.seed)
     f = fluid.hard_disk_fluid(prep.n, prep.phi_i, rng, d_min=2 * R_MIN, d_max=1.0)
+    disk_scene(law, loading, f.box, f.positions, f.radii)
+    return rng
+
+
+def disk_scene(law: ContactLaw, loading: Loading, box, positions, radii):
+    """A new scene: disks at rest in the periodic cell box (L1, L2 or L1, L2, Lz), the study's
+    engines (cell controller idle) and time step.  Returns the material."""
     O.reset()
-    scene.periodic_cell(*f.box)
+    scene.periodic_cell(*(float(v) for v in box))
     mat = scene.material(law)
-    for (x, y), r in zip(f.positions, f.radii):
+    for (x, y), r in zip(positions, radii):
         scene.add_disk(float(x), float(y), float(r), mat)
     O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
     O.dt = law.time_step(loading.dt_safety, R_MIN)
-    return rng
+    return mat
 
 
 def maxwellian(v0: float, rng: np.random.Generator) -> None:

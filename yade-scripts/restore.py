@@ -28,11 +28,9 @@ from __future__ import annotations
 import json
 
 import numpy as np
-from yade import Matrix3, O, Vector3
+from yade import O, Vector3
 
-import compression
 import preparation
-import scene
 from params import ContactLaw, Loading
 
 #: arrays a state file must hold for a rebuild
@@ -61,20 +59,13 @@ def scene_from_state(path, law: ContactLaw, loading: Loading) -> dict:
     """Replace the current scene by the one saved in state file `path`, with the engines of
     the study (law, loading); returns the state's meta data."""
     s, meta = read(path)
-    O.reset()
-    cell, lz = s["cell"], float(s["out_of_plane"])
-    scene.periodic_cell(float(cell[0]), float(cell[1]))
-    O.cell.hSize = Matrix3(float(cell[0]), 0, 0, 0, float(cell[1]), 0, 0, 0, lz)
-    mat = scene.material(law)
+    mat = preparation.disk_scene(law, loading, (*s["cell"], s["out_of_plane"]), s["pos"], s["radius"])
     f0 = meta.get("stage", {}).get("f0")
     if f0 is not None:
         mat.f0 = float(f0)  # before the first step: Ip2 takes it from the material
-    for (x, y), r, (vx, vy), w in zip(s["pos"], s["radius"], s.get("vel_fluctuation", s["vel"]), s["spin"]):
-        b = O.bodies[scene.add_disk(float(x), float(y), float(r), mat)]
+    for b, (vx, vy), w in zip(O.bodies, s.get("vel_fluctuation", s["vel"]), s["spin"]):
         b.state.vel = Vector3(float(vx), float(vy), 0)
         b.state.angVel = Vector3(0, 0, float(w))
-    O.engines = scene.engines(law, preparation.R_MIN, extra=[compression.controller(loading)])
-    O.dt = law.time_step(loading.dt_safety, preparation.R_MIN)
 
     newton = next(e for e in O.engines if e.label == "newton")
     newton.dead = True

@@ -75,10 +75,10 @@ VERLET_DISTANCE = 0.125
 OUT_OF_PLANE = 3.0
 
 
-def periodic_cell(l1: float, l2: float) -> None:
-    """A rectangular periodic cell L1 x L2 in the plane (and OUT_OF_PLANE along z)."""
+def periodic_cell(l1: float, l2: float, lz: float = OUT_OF_PLANE) -> None:
+    """A rectangular periodic cell L1 x L2 in the plane (and lz along z)."""
     O.periodic = True
-    O.cell.hSize = Matrix3(l1, 0, 0, 0, l2, 0, 0, 0, OUT_OF_PLANE)
+    O.cell.hSize = Matrix3(l1, 0, 0, 0, l2, 0, 0, 0, lz)
 
 
 def stress_2d():
