@@ -73,7 +73,7 @@ def mean_std(values):
 
 
 #: studies of the numerics (issue 6), left out of the physics sections (their own sections and the provenance show them)
-NUMERICS_STUDIES = ("extremes", "error-vs-time", "quench-zeta")
+NUMERICS_STUDIES = ("extremes", "error-vs-time", "quench-zeta", "cell-dynamics")
 
 #: the paper's sample size (Table II, the consolidation series)
 PAPER_N = 1400
@@ -195,6 +195,9 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
         refs = [paper("Phi", c) for c in cases]
         ax.errorbar([0.01 if cohesive else 1e-5] * len(refs), [v for v, _ in refs], yerr=[e or 0 for _, e in refs], fmt="kx", ms=7,
                     capsize=3, label="paper, Table II")
+        for c, (v, _) in zip(cases, refs):  # which marker is which case: "type 1 RR", "no RR", ...
+            name = c.rsplit(" ", 1)[0].replace("cohesionless ", "").replace("noRR", "no RR")
+            ax.annotate(name, (0.01 if cohesive else 1e-5, v), xytext=(-6, 0), textcoords="offset points", ha="right", va="center", fontsize=6)
         ax.set_xscale("log")
         ax.set_xlabel("P* = a P / F0" if cohesive else "P / K_N")
         ax.set_ylabel("solid fraction Phi")
@@ -221,7 +224,8 @@ def network_pictures(df: pd.DataFrame, out: Path) -> list[str]:
             f1 = max(r.f0, r.pressure)
             name = f"network_{sample}_{r.stage}.png"
             p = r.p_over_kn if r.f0 == 0 else r.p_star
-            network.draw(state_file.load(path), f1, out / name, f"{sample}, {r.stage}: {'P/K_N' if r.f0 == 0 else 'P*'} = {p:.4g}, Phi = {r.phi:.3f}")
+            load = "fixed cell, after aggregation" if r.stage == "prep-aggregated" else f"{'P/K_N' if r.f0 == 0 else 'P*'} = {p:.4g}"
+            network.draw(state_file.load(path), f1, out / name, f"{sample}, {r.stage}: {load}, Phi = {r.phi:.3f}")
             lines.append(f"![{sample} {r.stage}]({name})")
     return lines
 
@@ -284,9 +288,22 @@ def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
     return path.name
 
 
+def force_case(sel: pd.DataFrame) -> tuple[pd.DataFrame, str]:
+    """The loading states of one case of cohesive samples for Figs. 18-19: the paper's (no RR), type 2 first,
+    else the first case there is; one sample size (the paper's N, else the largest).  Kinds, RR levels and
+    sizes are never pooled.  Returns the rows and the case's label."""
+    sel = sel[(sel.kind != "cohesionless") & (sel.branch == "load")]
+    for kind, rr in (("type2", False), ("type1", False), ("type2", True), ("type1", True)):
+        case = sel[(sel.kind == kind) & (sel.rr == rr) & (sel.mur_over_a <= 0.005)]
+        if len(case):
+            n = PAPER_N if (case.n == PAPER_N).any() else int(case.n.max())
+            return case[case.n == n], f"{KIND_LABEL[kind]}{' with RR' if rr else ', no RR'}, N = {n}"
+    return sel.iloc[:0], ""
+
+
 def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
-    """P(N) in units of F0 at the pressures of Fig. 18 (whichever exist), cohesive samples without RR first."""
-    sel = df[(df.kind != "cohesionless") & (df.branch == "load")]
+    """P(N) in units of F0 at the pressures of Fig. 18 (whichever exist), one case (force_case)."""
+    sel, case = force_case(df)
     if sel.empty:
         return None
     fig, ax = plt.subplots(figsize=(6, 4.2))
@@ -308,6 +325,7 @@ def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
         return None
     ax.set_xlabel("N / F0")
     ax.set_ylabel("P(N)")
+    ax.set_title(case, fontsize=9)
     ax.legend(fontsize=8)
     fig.tight_layout()
     path = out / "force_pdf.png"
@@ -325,7 +343,8 @@ def eq9_cell(pts: pd.DataFrame, p0: float) -> str:
 
 def figure_force_wing(df: pd.DataFrame, out: Path) -> str | None:
     """Positive wing of P(N / (a P)) at P* >= 1, compressive forces in units of the pressure's force a P (Fig. 19)."""
-    sel = df[(df.kind != "cohesionless") & (df.branch == "load") & (df.p_star >= 1 - 1e-3)]
+    sel, case = force_case(df)
+    sel = sel[sel.p_star >= 1 - 1e-3]
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for p, rows in sel.groupby(sel.p_star.round(3)):
@@ -342,6 +361,7 @@ def figure_force_wing(df: pd.DataFrame, out: Path) -> str | None:
         return None
     ax.set_xlabel("N / (a P)")
     ax.set_ylabel("P(N / (a P)), N > 0")
+    ax.set_title(case, fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "force_pdf_scaled.png"
@@ -461,7 +481,9 @@ def build(results: Path, out: Path) -> Path:
         else:
             parts += physics_sections(df, out)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
-                  "## Stiff and extreme cases (issue 6)", "", *numerics.extremes(every, results), ""]
+                  "## Stiff and extreme cases (issue 6)", "", *numerics.extremes(every, results), "",
+                  "## The cell's dynamics and the solid fraction of direct compressions", "",
+                  *numerics.cell_dynamics(every, paper("Phi", "cohesionless noRR P/K_N=1e-5")), ""]
         parts += ["## Force networks (as Figs. 2-4)", "", *(network_pictures(df, out) if not df.empty else ["missing"]), "",
                   "## Stages of each sample", ""]
         for (study, sample), g in every.groupby(["study", "sample"], sort=True):
