@@ -289,37 +289,41 @@ def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
 
 
 def force_case(sel: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    """The loading states of one case of cohesive samples for Figs. 18-19: the paper's (no RR), type 2 first,
-    else the first case there is; one sample size (the paper's N, else the largest).  Kinds, RR levels and
-    sizes are never pooled.  Returns the rows and the case's label."""
-    sel = sel[(sel.kind != "cohesionless") & (sel.branch == "load")]
+    """The states (loading and unloading) of one case of cohesive samples for Figs. 18-19: the paper's (no RR),
+    type 2 first, else the first case with loading states; one sample size (the paper's N, else the largest).
+    Kinds, RR levels and sizes are never pooled.  Returns the rows and the case's label."""
+    sel = sel[(sel.kind != "cohesionless") & sel.branch.isin(["load", "unload"])]
     for kind, rr in (("type2", False), ("type1", False), ("type2", True), ("type1", True)):
         case = sel[(sel.kind == kind) & (sel.rr == rr) & (sel.mur_over_a <= 0.005)]
-        if len(case):
-            n = PAPER_N if (case.n == PAPER_N).any() else int(case.n.max())
+        loads = case[case.branch == "load"]
+        if len(loads):
+            n = PAPER_N if (loads.n == PAPER_N).any() else int(loads.n.max())
             return case[case.n == n], f"{KIND_LABEL[kind]}{' with RR' if rr else ', no RR'}, N = {n}"
     return sel.iloc[:0], ""
 
 
 def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
-    """P(N) in units of F0 at the pressures of Fig. 18 (whichever exist), one case (force_case)."""
+    """P(N) in units of F0 at the pressures of Fig. 18 (whichever exist), one case (force_case), and at P* = 0.01
+    after the cycle (the overconsolidated state, dashed)."""
     sel, case = force_case(df)
     if sel.empty:
         return None
     fig, ax = plt.subplots(figsize=(6, 4.2))
     sets = {}
-    for target in (0.01, 0.178, 1.0, 2.37):
-        rows = sel[(sel.p_star / target - 1).abs() < 2e-3]
+    for target, branch in ((0.01, "load"), (0.178, "load"), (1.0, "load"), (2.37, "load"), (0.01, "unload")):
+        rows = sel[((sel.p_star / target - 1).abs() < 2e-3) & (sel.branch == branch)]
         values = [state_file.load(p).fn for p in (Path(r.folder) / "states" / f"{r.stage}.npz" for _, r in rows.iterrows()) if p.is_file()]
         if values:
-            sets[target] = values
+            sets[target, branch] = values
     if sets:
         every = np.concatenate([v for values in sets.values() for v in values])
         lo, hi = every.min(), every.max()
         bins = np.linspace(lo, hi, 61) if hi > lo else np.linspace(lo - 0.5, hi + 0.5, 61)
-    for target, values in sets.items():
+    for (target, branch), values in sets.items():
         x, h = forces.pdf(np.concatenate(values), bins)
-        ax.semilogy(x, np.where(h > 0, h, np.nan), "o-", ms=3, label=f"P* = {target:g} ({len(values)} state(s))")
+        ocs = branch == "unload"
+        ax.semilogy(x, np.where(h > 0, h, np.nan), "--" if ocs else "o-", ms=3,
+                    label=f"P* = {target:g}{', after the cycle (OCS)' if ocs else ''} ({len(values)} state(s))")
     if not sets:
         plt.close(fig)
         return None
@@ -344,7 +348,7 @@ def eq9_cell(pts: pd.DataFrame, p0: float) -> str:
 def figure_force_wing(df: pd.DataFrame, out: Path) -> str | None:
     """Positive wing of P(N / (a P)) at P* >= 1, compressive forces in units of the pressure's force a P (Fig. 19)."""
     sel, case = force_case(df)
-    sel = sel[sel.p_star >= 1 - 1e-3]
+    sel = sel[(sel.branch == "load") & (sel.p_star >= 1 - 1e-3)]
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for p, rows in sel.groupby(sel.p_star.round(3)):

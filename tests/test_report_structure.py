@@ -99,13 +99,14 @@ def test_a_stage_started_from_a_rebuilt_state_file_says_so(tmp_path):
 
 
 def test_the_force_distributions_show_one_case_the_papers_without_rr_never_pooled():
-    """Figs. 18-19 are of samples without RR: type 2 at the paper's N first; other kinds, RR levels and sizes left out."""
+    """Figs. 18-19 are of samples without RR: type 2 at the paper's N first (its unloading states too, for the
+    overconsolidated state of Fig. 18); other kinds, RR levels and sizes left out."""
     rows = pd.DataFrame([dict(sample=s, kind=k, rr=rr, mur_over_a=mur, n=n, branch=b) for s, k, rr, mur, n, b in (
         ("t2-1400", "type2", False, 0.0, 1400, "load"), ("t2-300", "type2", False, 0.0, 300, "load"),
         ("t2RR-1400", "type2", True, 0.005, 1400, "load"), ("t1-1400", "type1", False, 0.0, 1400, "load"),
         ("t2-1400", "type2", False, 0.0, 1400, "unload"), ("free", "cohesionless", False, 0.0, 1400, "load"))])
     sel, case = report.force_case(rows)
-    assert list(sel["sample"]) == ["t2-1400"] and case == "type 2, no RR, N = 1400"
+    assert list(sel["sample"]) == ["t2-1400", "t2-1400"] and list(sel.branch) == ["load", "unload"] and case == "type 2, no RR, N = 1400"
     sel, case = report.force_case(rows[rows["sample"] != "t2-1400"])
     assert list(sel["sample"]) == ["t2-300"] and case == "type 2, no RR, N = 300"  # the only size there is of that case
     sel, case = report.force_case(rows[(rows.kind != "type1") & ~rows["sample"].str.startswith("t2-")])
@@ -121,6 +122,6 @@ def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_pa
         row = dict(summary_row("00-load-p1e-05", 1.0, phi, f0=0.0), sim_time=50.0)
         write_sample(folder, ContactLaw(cohesive=False, mur_over_a=0), Preparation(kind="cohesionless", n=400, seed=seed), [row], {})
     text = report.build(tmp_path, tmp_path / "report").read_text()
-    assert "| defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 2 / 2 | 0.8000 +- 0.0014 | -0.0110 | 4.000 | 50 | 1 |" in text
-    assert "| cell_mass 10 | 0 / 2 | missing |" in text
+    assert "| defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 2 / 4 | 0.8000 +- 0.0014 | -0.0110 | 4.000 | 50 | 1 |" in text
+    assert "| cell_mass 10 | 0 / 4 | missing |" in text
     assert "No sample outside the numerical studies" in text  # a numerical study stays out of the paper's tables
