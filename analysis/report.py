@@ -156,16 +156,22 @@ def failures(results: Path) -> list[str]:
 
 
 def stage_table(g: pd.DataFrame) -> str:
-    lines = ["| stage | pressure | Phi | void ratio e = 1/Phi - 1 | z | z contacts | distant pairs | equilibrated | residuals force / moment / stress / kinetic (units of F1, F1 a, F1/a, F1 a) | steps | simulated [T0] | wall [s] | started from |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| stage | pressure | Phi | void ratio e = 1/Phi - 1 | z | z contacts | distant pairs | equilibrated | residuals force / moment / stress / kinetic (units of F1, F1 a, F1/a, F1 a) | steps | simulated [T0] | wall [s] | largest strain rate / its limit I_a / T | started from |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in g.iterrows():
         p = r.p_over_kn if r.f0 == 0 else r.p_star
         unit = "P/K_N" if r.f0 == 0 else "P*"
         res = " / ".join(f"{r[k] / r.f1:.1e}" if not math.isnan(r[k]) else "-" for k in ("res_force", "res_moment", "res_stress", "res_kinetic"))
         lines.append(f"| {r.stage} | {unit} = {p:.4g} | {r.phi:.4f} | {1 / r.phi - 1:.4f} | {r.z:.3f} | {r.z_contacts:.3f} | {int(r.n_distant)} | "
                      f"{'n/a' if pd.isna(r.equilibrated) else r.equilibrated} | "
-                     f"{res} | {int(r.steps)} | {r.sim_time:.1f} | {r.wall_time_s:.0f} | {started_from(r)} |")
+                     f"{res} | {int(r.steps)} | {r.sim_time:.1f} | {r.wall_time_s:.0f} | {rate_cell(r)} | {started_from(r)} |")
     return "\n".join(lines)
+
+
+def rate_cell(r) -> str:
+    """The stage's largest cell strain rate over the limit of Eqs. 4-5 ("-": not recorded by the run, or no pressure control)."""
+    v = r.get("max_rate_over_limit")
+    return "-" if v is None or pd.isna(v) else f"{v:.2f}"
 
 
 def started_from(r) -> str:

@@ -133,19 +133,20 @@ def cell_dynamics(df: pd.DataFrame, paper_phi: tuple[float, float]) -> list[str]
     ref, ref_pm = paper_phi
     lines = [f"Cohesionless disks without RR, N = {rows[0].prep.n}, compressed from the fluid (Phi_I = 0.36) to P / K_N = 1e-5; "
              f"one numerical choice changed per setting. Paper (Table II, N = 1400): Phi = {ref:g} +- {ref_pm:g}.", "",
-             "| setting | seeds done / planned | Phi (mean +- spread) | Phi - paper | z | time to equilibrium [T] | wall [s] |",
-             "|---|---|---|---|---|---|---|"]
+             "| setting | seeds done / planned | Phi (mean +- spread) | Phi - paper | z | largest strain rate / limit | time to equilibrium [T] | wall [s] |",
+             "|---|---|---|---|---|---|---|---|"]
     settings = list(dict.fromkeys(setting_of(r.description) for r in rows))
     for s in settings:
         planned = [r.description for r in rows if setting_of(r.description) == s]
         g = sel[sel["sample"].isin(planned) & (sel.stage != "prep")] if len(sel) else sel
         label = CELL_SETTINGS.get(s, s)
         if g.empty:
-            lines.append(f"| {label} | 0 / {len(planned)} | missing | | | | |")
+            lines.append(f"| {label} | 0 / {len(planned)} | missing | | | | | |")
             continue
         phi = g.phi.to_numpy()
         spread = f" +- {phi.std(ddof=1):.4f}" if len(phi) > 1 else ""
         t = g.sim_time * np.sqrt(g.pressure)  # in T = sqrt(m / P) (a = m = 1, force unit a P)
+        rate = g.max_rate_over_limit.dropna() if "max_rate_over_limit" in g else pd.Series(dtype=float)
         lines.append(f"| {label} | {len(g)} / {len(planned)} | {phi.mean():.4f}{spread} | {phi.mean() - ref:+.4f} | {g.z.mean():.3f} | "
-                     f"{t.mean():.0f} | {g.wall_time_s.mean():.0f} |")
+                     f"{f'{rate.mean():.2f}' if len(rate) else '-'} | {t.mean():.0f} | {g.wall_time_s.mean():.0f} |")
     return lines

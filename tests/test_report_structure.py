@@ -117,11 +117,12 @@ def test_the_force_distributions_show_one_case_the_papers_without_rr_never_poole
 def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_path):
     """Two seeds of the default setting with known Phi: mean, spread and deviation from the paper's 0.811; the other
     settings of the table missing."""
-    for seed, phi in ((1, 0.801), (2, 0.799)):
+    for seed, phi, rate in ((1, 0.801, 0.9), (2, 0.799, 0.8)):
         folder = tmp_path / "cell-dynamics" / f"base-s{seed}"
-        row = dict(summary_row("00-load-p1e-05", 1.0, phi, f0=0.0), sim_time=50.0)
+        row = dict(summary_row("00-load-p1e-05", 1.0, phi, f0=0.0), sim_time=50.0, max_rate_over_limit=rate)
         write_sample(folder, ContactLaw(cohesive=False, mur_over_a=0), Preparation(kind="cohesionless", n=400, seed=seed), [row], {})
     text = report.build(tmp_path, tmp_path / "report").read_text()
-    assert "| defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 2 / 4 | 0.8000 +- 0.0014 | -0.0110 | 4.000 | 50 | 1 |" in text
+    assert "| defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 2 / 4 | 0.8000 +- 0.0014 | -0.0110 | 4.000 | 0.85 | 50 | 1 |" in text
     assert "| cell_mass 10 | 0 / 4 | missing |" in text
+    assert "| 00-load-p1e-05 | P/K_N = 1e-05 |" in text and "| 0.90 | the fluid |" in text  # the stage table's rate column
     assert "No sample outside the numerical studies" in text  # a numerical study stays out of the paper's tables

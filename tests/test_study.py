@@ -65,6 +65,8 @@ def test_every_stage_is_saved_equilibrated_with_its_residuals(reference):
         assert float(r["res_stress"]) < 1e-5 * f1 and float(r["res_kinetic"]) < 5e-8 * f1
         assert abs(float(r["p_star"]) - float(r["stage"].split("-p")[1])) < 1e-3 * float(r["p_star"])
         assert (out / "checkpoints" / f"{r['stage']}.yade.gz").is_file()
+        # the cell moved, never faster than the strain-rate limit of Eqs. 4-5 (sampled at the checks)
+        assert 0 < float(r["max_rate_over_limit"]) <= 1 + 1e-12
     phi = [float(r["phi"]) for r in rows]
     assert phi[2] >= phi[0] and phi[4] >= phi[0]  # denser under load; unloading does not undo it
 

@@ -154,6 +154,18 @@ def advance(steps: int, hook=None) -> None:
 #: wall time spent in the checks of run_checking since the last reset [s] (the study reports it per stage)
 check_time = {"s": 0.0}
 
+#: the largest in-plane cell strain rate |eps_dot| seen at the checks of run_checking since the last reset,
+#: and the strain-rate limit then (the study reports their ratio per stage: is I_a the binding limit?)
+strain_rate = {"max": 0.0, "limit": 0.0}
+
+
+def record_strain_rate() -> None:
+    for e in O.engines:
+        if isinstance(e, PeriStressController2D) and not e.dead:
+            rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))
+            if rate >= strain_rate["max"]:
+                strain_rate["max"], strain_rate["limit"] = rate, max(e.maxStrainRate[0], e.maxStrainRate[1])
+
 
 def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True, hook=None):
     """Run in chunks of interval_steps until check() is true; then, or at max_steps when not strict, return.
@@ -165,6 +177,7 @@ def run_checking(check, interval_steps: int, max_steps: int, what: str, progress
     while True:
         advance(interval_steps, hook)
         t = time.time()
+        record_strain_rate()
         done, result = check()
         check_time["s"] += time.time() - t
         if done:

@@ -52,7 +52,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SUMMARY_COLUMNS = (
     "stage", "parent", "branch", "pressure", "p_star", "p_over_kn", "f0", "phi", "z", "z_contacts", "n_distant",
     "res_force", "res_moment", "res_stress", "res_kinetic", "f1", "equilibrated",
-    "steps", "sim_time", "wall_time_s", "check_wall_s", "iter", "cell_l1", "cell_l2", "git", "yade", "threads", "start",
+    "steps", "sim_time", "wall_time_s", "check_wall_s", "max_rate_over_limit", "iter", "cell_l1", "cell_l2", "git", "yade", "threads", "start",
 )
 
 
@@ -310,6 +310,7 @@ class Study:
         start = self._start_from(stage)
         iter0, time0, wall0 = O.iter, O.time, time.time()
         compression.check_time["s"] = 0.0
+        compression.strain_rate.update(max=0.0, limit=0.0)
         try:
             res = stage.action()
         except compression.NotEquilibrated as e:
@@ -331,10 +332,12 @@ class Study:
         f0 = compression.current_f0()
         pressure = -c.goal[0] * O.cell.hSize[2, 2] if not c.dead else 0.0
         h = O.cell.hSize
+        rate = compression.strain_rate
         row = dict(stage=stage.name, parent=stage.parent or "", branch=stage.branch, pressure=pressure,
                    p_star=pressure / f0 if f0 > 0 else math.nan, p_over_kn=pressure / O.materials[0].kn, f0=f0,
                    phi=measure.solid_fraction(), **measure.coordination(),
-                   steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), check_wall_s=round(compression.check_time["s"], 2), iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
+                   steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), check_wall_s=round(compression.check_time["s"], 2),
+                   max_rate_over_limit=rate["max"] / rate["limit"] if rate["limit"] > 0 else math.nan, iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
                    git=git_revision(), yade=yade_version(), threads=int(O.numThreads))
         if res is None:
             row.update(res_force=math.nan, res_moment=math.nan, res_stress=math.nan, res_kinetic=math.nan, f1=math.nan, equilibrated="")
