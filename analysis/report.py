@@ -493,7 +493,8 @@ def build(results: Path, out: Path) -> Path:
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Stiff and extreme cases (issue 6)", "", *numerics.extremes(every, results), "",
                   "## The cell's dynamics and the solid fraction of direct compressions", "",
-                  *numerics.cell_dynamics(every, paper("Phi", "cohesionless noRR P/K_N=1e-5")), ""]
+                  *numerics.cell_dynamics(every, {"cohesionless": paper("Phi", "cohesionless noRR P/K_N=1e-5"),
+                                                  "type1": paper("Phi", "type 1 noRR P*=0.01")}), ""]
         parts += ["## Force networks (as Figs. 2-4)", "", *(network_pictures(df, out) if not df.empty else ["missing"]), "",
                   "## Stages of each sample", ""]
         for (study, sample), g in every.groupby(["study", "sample"], sort=True):

@@ -120,33 +120,37 @@ def extremes(df: pd.DataFrame, results: Path) -> list[str]:
     return lines
 
 
-#: what each setting of the cell-dynamics table changes (its description before "-s<seed>")
+#: what each setting of the cell-dynamics table changes (its description before "-s<seed>", without the kind's "t1-")
 CELL_SETTINGS = {"base": "defaults: cell_mass 1, cell_damping 0.25, I_a 0.05", "m0.01": "cell_mass 0.01", "m10": "cell_mass 10",
                  "ia0.01": "I_a 0.01", "ia0.5": "I_a 0.5", "d0": "cell_damping 0"}
 
 
-def cell_dynamics(df: pd.DataFrame, paper_phi: tuple[float, float]) -> list[str]:
-    """Phi of direct compressions of the cohesionless fluid against the cell's mass and damping and I_a
-    (yade-scripts/tables/cell-dynamics.table): mean and spread over seeds, beside the paper's Table II value."""
+def cell_dynamics(df: pd.DataFrame, paper_phi: dict) -> list[str]:
+    """Phi of direct compressions from the fluid (cohesionless and type 1, no RR) against the cell's mass and damping
+    and I_a (yade-scripts/tables/cell-dynamics.table): mean and spread over seeds, beside the paper's Table II value
+    of the kind (paper_phi: kind -> (value, error))."""
     rows = check_table(TABLES / "cell-dynamics.table")
     sel = df[df.study == "cell-dynamics"] if len(df) else df
-    ref, ref_pm = paper_phi
-    lines = [f"Cohesionless disks without RR, N = {rows[0].prep.n}, compressed from the fluid (Phi_I = 0.36) to P / K_N = 1e-5; "
-             f"one numerical choice changed per setting. Paper (Table II, N = 1400): Phi = {ref:g} +- {ref_pm:g}.", "",
-             "| setting | seeds done / planned | Phi (mean +- spread) | Phi - paper | z | largest strain rate / limit | time to equilibrium [T] | wall [s] |",
-             "|---|---|---|---|---|---|---|---|"]
-    settings = list(dict.fromkeys(setting_of(r.description) for r in rows))
-    for s in settings:
-        planned = [r.description for r in rows if setting_of(r.description) == s]
-        g = sel[sel["sample"].isin(planned) & (sel.stage != "prep")] if len(sel) else sel
-        label = CELL_SETTINGS.get(s, s)
+    lines = [f"Disks without RR, N = {rows[0].prep.n}, compressed from the fluid (Phi_I = 0.36): cohesionless to P / K_N = 1e-5, "
+             "type 1 to P* = 0.01; one numerical choice changed per setting. The strain-rate column is the largest cell "
+             "strain rate of the compression over its limit I_a / T (1: the limit binds).", "",
+             "| kind | setting | seeds done / planned | Phi (mean +- spread) | Phi - paper (N = 1400) | z | largest strain rate / limit | "
+             "time to equilibrium [T] | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    settings = list(dict.fromkeys((r.prep.kind, setting_of(r.description)) for r in rows))
+    for kind, s in settings:
+        planned = [r.description for r in rows if (r.prep.kind, setting_of(r.description)) == (kind, s)]
+        g = sel[sel["sample"].isin(planned)] if len(sel) else sel
+        label = CELL_SETTINGS.get(s.removeprefix("t1-"), s)
+        ref, ref_pm = paper_phi[kind]
         if g.empty:
-            lines.append(f"| {label} | 0 / {len(planned)} | missing | | | | | |")
+            lines.append(f"| {kind} | {label} | 0 / {len(planned)} | missing | paper {ref:g} +- {ref_pm:g} | | | | |")
             continue
         phi = g.phi.to_numpy()
         spread = f" +- {phi.std(ddof=1):.4f}" if len(phi) > 1 else ""
-        t = g.sim_time * np.sqrt(g.pressure)  # in T = sqrt(m / P) (a = m = 1, force unit a P)
+        # in T = sqrt(a m / F), F = F0 or a P without adhesion (a = m = 1)
+        t = g.sim_time * np.sqrt(np.where(g.f0 > 0, g.f0, g.pressure))
         rate = g.max_rate_over_limit.dropna() if "max_rate_over_limit" in g else pd.Series(dtype=float)
-        lines.append(f"| {label} | {len(g)} / {len(planned)} | {phi.mean():.4f}{spread} | {phi.mean() - ref:+.4f} | {g.z.mean():.3f} | "
+        lines.append(f"| {kind} | {label} | {len(g)} / {len(planned)} | {phi.mean():.4f}{spread} | {phi.mean() - ref:+.4f} | {g.z.mean():.3f} | "
                      f"{f'{rate.mean():.2f}' if len(rate) else '-'} | {t.mean():.0f} | {g.wall_time_s.mean():.0f} |")
     return lines

@@ -122,7 +122,7 @@ def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_pa
         row = dict(summary_row("00-load-p1e-05", 1.0, phi, f0=0.0), sim_time=50.0, max_rate_over_limit=rate)
         write_sample(folder, ContactLaw(cohesive=False, mur_over_a=0), Preparation(kind="cohesionless", n=400, seed=seed), [row], {})
     text = report.build(tmp_path, tmp_path / "report").read_text()
-    assert "| defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 2 / 4 | 0.8000 +- 0.0014 | -0.0110 | 4.000 | 0.85 | 50 | 1 |" in text
-    assert "| cell_mass 10 | 0 / 4 | missing |" in text
+    assert "| cohesionless | defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 2 / 4 | 0.8000 +- 0.0014 | -0.0110 | 4.000 | 0.85 | 50 | 1 |" in text
+    assert "| cohesionless | cell_mass 10 | 0 / 4 | missing |" in text and "| type1 | cell_mass 10 | 0 / 4 | missing | paper 0.723 +- 0.001 |" in text
     assert "| 00-load-p1e-05 | P/K_N = 1e-05 |" in text and "| 0.90 | the fluid |" in text  # the stage table's rate column
     assert "No sample outside the numerical studies" in text  # a numerical study stays out of the paper's tables

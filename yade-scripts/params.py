@@ -208,9 +208,14 @@ class Loading:
     cell_mass       mass of the cell's equation of motion, in units of the total
                     mass of the disks (1: Parrinello and Rahman's usual choice, and
                     YADE's default).  The paper does not give it; it matters for
-                    type 1 samples, which the cell compresses from the fluid: at
-                    N = 200 with RR, Phi = 0.641 for a cell 500 times lighter, 0.677
-                    for about this one (the paper: 0.688 at N = 1400).
+                    the samples the cell compresses from the fluid: at N = 200,
+                    type 1 with RR, Phi = 0.641 for a cell 500 times lighter, 0.677
+                    for about this one (the paper: 0.688 at N = 1400); cohesionless
+                    at N = 400, 0.800 for this one, 0.811 for one 10 times heavier
+                    (tables/cell-dynamics.table).  With this mass the compression
+                    is limited by the cell's inertia (its acceleration falls as
+                    1 / N), not by I_a: each stage's summary row has its largest
+                    strain rate over the limit, max_rate_over_limit.
     cell_damping    growDamping of the cell's equation of motion (PeriStressController2D, as PeriTriaxController)
                     (the grains themselves are not damped).
     e_t, e_r        restitutions of a tangential and a rolling contact viscosity
