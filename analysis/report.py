@@ -429,6 +429,8 @@ def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
     parts = ["## Table II: solid fraction at the lowest pressure", "",
               "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
               "standard deviation; deviation in units of the combined error bars.", "", table_ii(df), "",
+              "Type 1 and cohesionless samples are compressed from the fluid by the stress-controlled cell, whose mass and "
+              "damping the paper does not give: they move Phi by about 0.01 (section \"The cell's dynamics\" below).", "",
               "## Consolidation", "", phi_max(df), "", f"![Phi against pressure]({figure_phi(df, out)})", "",
               "## Table III: fit of Eq. 11 (regimes II-III)", "",
               "Each type 2 sample's loading branch from the paper's P0* on; one standard error from the fit's covariance; "
