@@ -211,7 +211,8 @@ class Loading:
                     the samples the cell compresses from the fluid: at N = 200,
                     type 1 with RR, Phi = 0.641 for a cell 500 times lighter, 0.677
                     for about this one (the paper: 0.688 at N = 1400); cohesionless
-                    at N = 400, 0.800 for this one, 0.811 for one 10 times heavier
+                    at N = 400, 0.802 for this one, 0.808 for one 10 times heavier
+                    (paper 0.811), and type 1 without RR 0.704, 0.698 (0.723)
                     (tables/cell-dynamics.table).  With this mass the compression
                     is limited by the cell's inertia (its acceleration falls as
                     1 / N), not by I_a: each stage's summary row has its largest
