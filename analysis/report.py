@@ -353,8 +353,8 @@ def eq9_cell(pts: pd.DataFrame, p0: float) -> str:
 
 def figure_force_wing(df: pd.DataFrame, out: Path) -> str | None:
     """Positive wing of P(N / (a P)) at P* >= 1, compressive forces in units of the pressure's force a P (Fig. 19)."""
-    sel, case = force_case(df)
-    sel = sel[(sel.branch == "load") & (sel.p_star >= 1 - 1e-3)]
+    sel, case = force_case(df[df.p_star >= 1 - 1e-3])  # the first case that has such states
+    sel = sel[sel.branch == "load"]
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for p, rows in sel.groupby(sel.p_star.round(3)):
