@@ -1,6 +1,8 @@
 """Saving the report's figures with readable axes (narrow log ranges, tiny linear ranges)."""
 from __future__ import annotations
 
+import math
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -11,8 +13,6 @@ import matplotlib.ticker as ticker  # noqa: E402
 def save(fig, path, dpi: int = 120) -> None:
     """Save and close `fig`; on log axes, minor ticks lose their labels (they overlap on wide ranges), except
     on an axis with no power of ten inside its range, whose only labels they are."""
-    import math
-
     for ax in fig.axes:
         for axis, scale, limits in ((ax.xaxis, ax.get_xscale(), ax.get_xlim()), (ax.yaxis, ax.get_yscale(), ax.get_ylim())):
             if scale == "log":

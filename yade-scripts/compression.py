@@ -154,17 +154,9 @@ def advance(steps: int, hook=None) -> None:
 #: wall time spent in the checks of run_checking since the last reset [s] (the study reports it per stage)
 check_time = {"s": 0.0}
 
-#: the largest in-plane cell strain rate |eps_dot| seen at the checks of run_checking since the last reset,
+#: the largest in-plane cell strain rate |eps_dot| seen at the checks of equilibrate since the last reset,
 #: and the strain-rate limit then (the study reports their ratio per stage: is I_a the binding limit?)
 strain_rate = {"max": 0.0, "limit": 0.0}
-
-
-def record_strain_rate() -> None:
-    for e in O.engines:
-        if isinstance(e, PeriStressController2D) and not e.dead:
-            rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))
-            if rate >= strain_rate["max"]:
-                strain_rate["max"], strain_rate["limit"] = rate, max(e.maxStrainRate[0], e.maxStrainRate[1])
 
 
 def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True, hook=None):
@@ -177,7 +169,6 @@ def run_checking(check, interval_steps: int, max_steps: int, what: str, progress
     while True:
         advance(interval_steps, hook)
         t = time.time()
-        record_strain_rate()
         done, result = check()
         check_time["s"] += time.time() - t
         if done:
@@ -244,6 +235,8 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         r = measure.current_residuals(p, f0)
         last["r"] = r
         rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))
+        if rate >= strain_rate["max"]:
+            strain_rate.update(max=rate, limit=loading.i_a / t)  # set_pressure's limit
         if not last["quenched"] and (quenchable(r.ratios(tol), rate, loading.i_a / t) or O.iter >= quench_step):
             set_viscosity(*loading.quench_damping(), loading.kr_viscous * O.materials[0].kn)
             last["quenched"] = True
