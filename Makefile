@@ -13,6 +13,10 @@
 #   make bench       speed figures (results/benchmark/benchmark.md): plugin against YADE's linear
 #                    law, N = 1400 / 5600 / 11200, threads, side-by-side runs, LAMMPS if installed
 #                    (apt-get install lammps); needs the cohesionless state of the free-s1 sample
+#   make one-step    the report's "one loading step against the cell's mass" (yade-scripts/one_step.py,
+#                    results/one-step/): two loading steps of the default sample rerun from their
+#                    committed states with cell_mass 0.01 to 10, one of the N = 1400 sample with 0.01
+#                    and 1 (about 1.5 h on one core); values already run are skipped
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
 # the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
@@ -29,9 +33,10 @@ PLUGIN_SRC   := $(wildcard custom-law-cpp/*.hpp custom-law-cpp/*.cpp) custom-law
 
 SUMMARIES    := $(wildcard results/*/*/summary.csv)
 STATES       := $(wildcard results/*/*/states/*.npz)
+ONE_STEPS    := $(wildcard results/one-step/*/*.csv)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report bench clean-build
+.PHONY: deps yade which-yade run test study report bench one-step clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -57,13 +62,20 @@ study: $(YADE)
 bench: $(YADE)
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/benchmark.py
 
+ONE_STEP     := OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py --set cell_mass=1,0.01,0.1,10
+one-step: $(YADE)
+	$(ONE_STEP) results/default/t2RR-n300/states/09-load-p0.1334.npz --to 0.1778279410038922
+	$(ONE_STEP) results/default/t2RR-n300/states/14-load-p0.5623.npz --to 0.7498942093324554
+	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py --set cell_mass=0.01,1 \
+	  results/series-n1400/t2RR-s1/states/09-load-p0.1334.npz --to 0.1778279410038922
+
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table
 	$(MAKE) report
 	@echo "report: $(CURDIR)/results/report/report.md"
 
 report: results/report/report.md
-results/report/report.md: $(SUMMARIES) $(STATES) $(ANALYSIS)
+results/report/report.md: $(SUMMARIES) $(STATES) $(ONE_STEPS) $(ANALYSIS)
 	$(PYTHON) analysis/report.py results results/report
 
 clean-build:

@@ -19,6 +19,7 @@ import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
+from samples import expected_stages  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "yade-scripts"))
@@ -26,13 +27,14 @@ from table import check_table  # noqa: E402  (plain Python: the rows of a table)
 
 TABLES = ROOT / "yade-scripts" / "tables"
 
-#: choice -> (settings of the error-vs-time table, the most accurate one)
+#: choice -> (settings of the error-vs-time table, the most accurate one; the default for the cell's mass, which has none)
 CHOICES = {
     "time step c": (["dt0.2", "ref", "dt0.05"], "dt0.05"),
     "I_a": (["ref", "ia0.01"], "ia0.01"),
     "kappa": (["kappa1e4", "ref", "kappa1e6"], "kappa1e6"),
     "tolerances": (["tol1e-4", "ref"], "ref"),
     "N": (["n200", "ref", "n800"], "n800"),
+    "cell mass (against the default)": (["cellmass0.01", "ref"], "ref"),
 }
 #: the pressures at which Phi is compared, and the range of the Eq. 9 fit (lambda)
 COMPARE_AT = (0.1, 1.0)
@@ -58,10 +60,14 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
     table = TABLES / "error-vs-time.table"
     planned = [r.description for r in check_table(table)]
     sel = df[df.study == "error-vs-time"] if len(df) else df
-    samples = {s: per_sample(g) for s, g in sel.groupby("sample")} if len(sel) else {}
-    missing = [d for d in planned if d not in samples]
-    lines = [f"Rows of `{table.relative_to(ROOT)}` run: {len(samples)} of {len(planned)}"
-             + (f"; missing: {', '.join(missing)}" if missing else "") + ".", ""]
+    groups = dict(tuple(sel.groupby("sample"))) if len(sel) else {}
+    # only finished samples count (a running one has not reached P* = 1 yet)
+    samples = {s: per_sample(g) for s, g in groups.items() if len(g) == expected_stages(g.folder.iloc[0])}
+    running = [s for s in groups if s not in samples]
+    missing = [d for d in planned if d not in groups]
+    lines = [f"Rows of `{table.relative_to(ROOT)}` finished: {len(samples)} of {len(planned)}"
+             + (f"; unfinished: {', '.join(running)}" if running else "")
+             + (f"; not started: {', '.join(missing)}" if missing else "") + ".", ""]
     if not samples:
         return lines
     stats = {}
@@ -72,6 +78,7 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
     lines += ["| choice | setting | seeds | wall time per sample [h] | " + " | ".join(f"Phi(P* = {p:g}) - best" for p in COMPARE_AT)
               + " | lambda - best | noise floor (seed std / sqrt(seeds)) of Phi(1), lambda |", "|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 2)]
     fig, ax = plt.subplots(figsize=(6, 4.2))
+    drawn = False
     for choice, (settings, best) in CHOICES.items():
         if best not in stats:
             lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(COMPARE_AT) + 4))
@@ -86,9 +93,16 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
             floor = [st[f"phi_{COMPARE_AT[-1]:g}"][1] / math.sqrt(st["wall_h"][2]), st["lam"][1] / math.sqrt(st["wall_h"][2])]
             lines.append(f"| {choice} | {s} | {st['wall_h'][2]} | {st['wall_h'][0]:.2f} | " + " | ".join(f"{d:+.4f}" for d in devs)
                          + f" | {st['lam'][0] - b['lam'][0]:+.4f} | {floor[0]:.4f}, {floor[1]:.4f} |")
-            xs.append(st["wall_h"][0])
-            ys.append(abs(devs[-1]))
-        ax.plot(xs, ys, "o-", label=choice)
+            if math.isfinite(devs[-1]):
+                xs.append(st["wall_h"][0])
+                ys.append(abs(devs[-1]))
+        if xs:
+            ax.plot(xs, ys, "o-", label=choice)
+            drawn = True
+    if not drawn:  # no setting has reached P* = 1 beside its reference yet
+        plt.close(fig)
+        return lines
+    ax.set_ylim(bottom=0)
     ax.set_xlabel("wall time per sample [h]")
     ax.set_ylabel("|Phi(P* = 1) - most accurate|")
     ax.set_yscale("symlog", linthresh=1e-4)
@@ -154,3 +168,49 @@ def cell_dynamics(df: pd.DataFrame, paper_phi: dict) -> list[str]:
         lines.append(f"| {kind} | {label} | {len(g)} / {len(planned)} | {phi.mean():.4f}{spread} | {phi.mean() - ref:+.4f} | {g.z.mean():.3f} | "
                      f"{f'{rate.mean():.2f}' if len(rate) else '-'} | {t.mean():.0f} | {g.wall_time_s.mean():.0f} |")
     return lines
+
+
+def one_step(results: Path, out: Path) -> list[str]:
+    """One loading step rerun from the same saved state with several values of a numerical setting
+    (yade-scripts/one_step.py, results/one-step/<case>/runs.csv and trace-<value>.csv): the step's Phi,
+    its duration, the range of the stress over P on the way, against the value; a figure of the traces."""
+    cases = sorted(Path(results).glob("one-step/*/runs.csv"))
+    if not cases:
+        return ["No one-step experiment under results/one-step/ yet (yade-scripts/one_step.py)."]
+    lines = ["Each row: the scene rebuilt from the saved state, the pressure raised by one step of the ladder and the "
+             "packing equilibrated as a stage of the study does, with one setting changed. Stress: the mean of the two "
+             "diagonal 2D stresses (compression positive) over the imposed P, sampled every 0.05 inertial times (the figures "
+             "show its running mean over one inertial time T, the table its extremes). The paper gives neither the mass of its "
+             "cell nor its damping; the study's default is cell_mass 1 (the disks' total mass).", "",
+             "| state | step | setting | value | Phi before | Phi after | Delta Phi | duration [T] | stress / P (lowest, highest) | "
+             "largest kinetic energy per grain [F0 a] | largest strain rate / limit | equilibrated | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    figures = []
+    for runs in cases:
+        r = pd.read_csv(runs).sort_values("value")
+        for _, x in r.iterrows():
+            lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {x.setting} | {x.value:g} | {x.phi_start:.4f} | {x.phi:.4f} | "
+                         f"{x.phi - x.phi_start:+.4f} | {x.duration:.1f} | {x.lowest_stress_over_p:.2f}, {x.peak_stress_over_p:.2f} | "
+                         f"{x.max_kinetic:.2g} | {x.max_rate_over_limit:.3f} | {x.equilibrated} | {x.wall_time_s:.0f} |")
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
+        for k, (_, x) in enumerate(r.iterrows()):
+            t = pd.read_csv(runs.parent / f"trace-{x.value:g}.csv")
+            colour = plt.cm.viridis(0.85 * k / max(1, len(r) - 1))
+            stress = 0.5 * (t.sigma1 + t.sigma2) / x.p_to
+            window = max(1, int(round(1.0 / max(t.t.diff().median(), 1e-9))))  # one inertial time
+            a1.plot(t.t, stress.rolling(window, center=True, min_periods=1).mean(), color=colour, lw=1.0,
+                    label=f"{x.setting} = {x.value:g}")
+            a2.plot(t.t, t.phi, color=colour, lw=1.2)
+        a1.axhline(1, color="k", lw=0.5, ls=":")
+        a1.set_xlabel("t [T]")
+        a1.set_ylabel("(sigma_1 + sigma_2) / (2 P), mean over 1 T")
+        a1.legend(fontsize=7)
+        a2.set_xlabel("t [T]")
+        a2.set_ylabel("Phi")
+        state = Path(str(r.state.iloc[0]))
+        fig.suptitle(f"{state.parent.parent.name} {state.stem}: P* {r.p_from.iloc[0]:.4g} -> {r.p_to.iloc[0]:.4g}", fontsize=9)
+        fig.tight_layout()
+        name = f"one_step_{runs.parent.name}.png"
+        plotting.save(fig, out / name)
+        figures.append(f"![{runs.parent.name}]({name})")
+    return lines + ["", *figures]

@@ -52,12 +52,14 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
 def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one(tmp_path):
     """Synthetic summaries: the time-step settings differ by known shifts of Phi."""
     p = 0.01 * 10 ** (np.arange(18) / 8)
-    for name, shift, wall in (("ref-s21", 0.002, 1.0), ("dt0.05-s21", 0.0, 2.0), ("dt0.05-s22", 0.0, 2.0)):
+    for name, shift, wall, done in (("ref-s21", 0.002, 1.0, 18), ("dt0.05-s21", 0.0, 2.0, 18), ("dt0.05-s22", 0.0, 2.0, 18),
+                                    ("ref-s22", 0.05, 1.0, 5)):  # the last one still running: not counted
         folder = tmp_path / "error-vs-time" / name
         rows = [dict(summary_row(f"{k:02d}-load-p{q:.4g}", q, 0.5 + 0.1 * np.log10(q / 0.01) + shift), wall_time_s=wall * 3600 / len(p)) for k, q in enumerate(p)]
-        write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400, seed=21), rows, {})
+        write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400, seed=21), rows[:done], {})
+        (folder / "stages.json").write_text(json.dumps([dict(stage=r["stage"]) for r in rows]))
     text = report.build(tmp_path, tmp_path / "report").read_text()
-    assert "Rows of `yade-scripts/tables/error-vs-time.table` run: 3 of 27" in text
+    assert "Rows of `yade-scripts/tables/error-vs-time.table` finished: 3 of 30; unfinished: ref-s22; not started: ref-s23," in text
     line = next(l for l in text.splitlines() if l.startswith("| time step c | ref |"))
     cells = [c.strip() for c in line.split("|")]
     assert cells[4] == "1.00" and cells[5] == "+0.0020" and cells[6] == "+0.0020"  # wall time, Phi(0.1), Phi(1) against dt0.05
@@ -126,3 +128,23 @@ def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_pa
     assert "| cohesionless | cell_mass 10 | 0 / 4 | missing |" in text and "| type1 | cell_mass 10 | 0 / 4 | missing | paper 0.723 +- 0.001 |" in text
     assert "| 00-load-p1e-05 | P/K_N = 1e-05 |" in text and "| 0.90 | the fluid |" in text  # the stage table's rate column
     assert "No sample outside the numerical studies" in text  # a numerical study stays out of the paper's tables
+
+
+def test_the_one_step_experiment_lists_each_value_with_its_collapse_and_draws_its_traces(tmp_path):
+    """A hand-made one-step folder (two cell masses): Delta Phi, the stress range and the figure, values in order."""
+    folder = tmp_path / "one-step" / "t2RR-n300-09-load-p0.1334-cell_mass"
+    folder.mkdir(parents=True)
+    base = dict(state="results/default/t2RR-n300/states/09-load-p0.1334.npz", stage="09-load-p0.1334", p_from=0.1334, p_to=0.1778,
+                setting="cell_mass", phi_start=0.6189, steps=1000, max_rate_over_limit=0.1, equilibrated=True, wall_time_s=30.0)
+    rows = [dict(base, value=1.0, phi=0.6524, duration=45.0, lowest_stress_over_p=0.36, peak_stress_over_p=1.77, max_kinetic=1e-4),
+            dict(base, value=0.01, phi=0.6885, duration=21.8, lowest_stress_over_p=0.39, peak_stress_over_p=1.87, max_kinetic=2e-3)]
+    pd.DataFrame(rows).to_csv(folder / "runs.csv", index=False)
+    t = np.arange(0, 20, 0.05)
+    for v in ("1", "0.01"):
+        pd.DataFrame(dict(t=t, sigma1=0.1778 * np.ones_like(t), sigma2=0.1778 * np.ones_like(t), phi=0.62 + 0 * t, kinetic=0 * t,
+                          rate1=0 * t, rate2=0 * t)).to_csv(folder / f"trace-{v}.csv", index=False)
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    lines = [l for l in text.splitlines() if l.startswith("| results/default/t2RR-n300/states/09-load-p0.1334.npz")]
+    assert len(lines) == 2 and "| cell_mass | 0.01 | 0.6189 | 0.6885 | +0.0696 | 21.8 | 0.39, 1.87 |" in lines[0]
+    assert "| cell_mass | 1 | 0.6189 | 0.6524 | +0.0335 | 45.0 | 0.36, 1.77 |" in lines[1]
+    assert (tmp_path / "report" / "one_step_t2RR-n300-09-load-p0.1334-cell_mass.png").is_file()

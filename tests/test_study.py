@@ -5,6 +5,7 @@ import subprocess
 import time
 
 import numpy as np
+import pandas as pd
 import pytest
 from yade import O
 
@@ -343,3 +344,41 @@ def test_a_state_file_of_another_scene_is_refused(reference, tmp_path):
         restore.scene_from_state(bad, row.law, row.loading)
     with pytest.raises(restore.RestoreError, match="cannot read"):
         restore.scene_from_state(tmp_path / "missing.npz", row.law, row.loading)
+
+
+ONE_STEP = ROOT / "yade-scripts" / "one_step.py"
+
+
+def run_one_step(*args, timeout=300):
+    return subprocess.run([str(YADE_EXECUTABLE), "-n", "-j1", "-x", str(ONE_STEP), *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def test_a_step_rerun_at_the_state_s_own_pressure_changes_nothing_whatever_the_cell(reference, tmp_path):
+    folder, _ = reference
+    state, p = folder / "states" / "01-load-p0.01334.npz", 0.01 * 10 ** (1 / 8)
+    out = tmp_path / "one"
+    result = run_one_step(state, "--to", p, "--set", "cell_mass=1,0.01", "--out", out)
+    assert result.returncode == 0, result.stderr[-2000:]
+    rows = pd.read_csv(out / "runs.csv")
+    assert list(rows.value) == [1.0, 0.01]
+    assert rows.equilibrated.all()
+    # an equilibrium under p (stress within 1e-5 F0 / a of p, i.e. 7.5e-4 p) stays one: same Phi, the stress held at p
+    assert np.allclose(rows.phi, rows.phi_start, rtol=0, atol=1e-5)
+    assert (rows.peak_stress_over_p < 1.01).all() and (rows.lowest_stress_over_p > 0.99).all()
+    trace = pd.read_csv(out / "trace-0.01.csv")
+    assert len(trace) > 0 and np.allclose(0.5 * (trace.sigma1 + trace.sigma2) / p, 1, atol=0.01)
+    again = run_one_step(state, "--to", p, "--set", "cell_mass=1,0.01", "--out", out)
+    assert "already" in again.stdout and len(pd.read_csv(out / "runs.csv")) == 2  # done values are not rerun
+
+
+def test_a_one_step_run_with_bad_input_stops_before_simulating(reference, tmp_path):
+    folder, _ = reference
+    state = folder / "states" / "01-load-p0.01334.npz"
+    bad = run_one_step(state, "--to", 0.0178, "--set", "cell_weight=1", "--out", tmp_path / "a", timeout=60)
+    assert bad.returncode != 0 and "'cell_weight' is no Loading parameter" in bad.stderr
+    bad = run_one_step(state, "--to", 0.0178, "--set", "cell_mass=1,-2", "--out", tmp_path / "b", timeout=60)
+    assert bad.returncode != 0 and "cell_mass must be > 0" in bad.stderr
+    bad = run_one_step(folder / "states" / "missing.npz", "--to", 0.0178, "--set", "cell_mass=1", "--out", tmp_path / "c", timeout=60)
+    assert bad.returncode != 0 and "no state file" in bad.stderr
+    assert not any((tmp_path / d).exists() for d in "abc")

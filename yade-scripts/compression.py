@@ -204,7 +204,7 @@ def quenchable(ratios: dict, strain_rate: float, rate_limit: float) -> bool:
 
 
 def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | None = None, strict: bool = True,
-                history_to=None) -> Residuals:
+                history_to=None, hook=None) -> Residuals:
     """Impose p and run until the four criteria of section II D 1 hold (checked every check_interval).
 
     Two phases: the paper's law (normal viscosity only) while the packing rearranges,
@@ -216,7 +216,11 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
     when not strict, the residuals at that time.
     history_to: a path; the contact list is then recorded every loading.history_interval
     inertial times and written there at the end (history.ContactHistory, Fig. 28).
+    hook: an object with `every` (steps) and a call, made every `every` steps (see advance;
+    one_step.Trace records the stress); not with history_to.
     """
+    if hook is not None and history_to is not None:
+        raise ValueError("equilibrate: give hook or history_to, not both")
     set_viscosity(0.0, 0.0)  # the paper's law while the packing rearranges
     set_pressure(p, loading)
     tol = tolerances(loading)
@@ -247,10 +251,9 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         progress("residual/tolerance: " + ", ".join(f"{k} {v:.2g}" for k, v in ratios.items())
                  + (", quenched" if last["quenched"] else ""))
 
-    hook = None
     if history_to is not None:
         hook = history.ContactHistory(max(1, round(loading.history_interval * t / O.dt)))
     result = run_checking(check, interval, max_steps, f"equilibrium at p = {p:.6g}", report, strict, hook)
-    if hook is not None:
+    if history_to is not None:
         hook.write(history_to)
     return result
