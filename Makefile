@@ -14,9 +14,10 @@
 #                    law, N = 1400 / 5600 / 11200, threads, side-by-side runs, LAMMPS if installed
 #                    (apt-get install lammps); needs the cohesionless state of the free-s1 sample
 #   make one-step    the report's "one loading step against the cell's mass" (yade-scripts/one_step.py,
-#                    results/one-step/): two loading steps of the default sample rerun from their
-#                    committed states with cell_mass 0.01 to 10, one of the N = 1400 sample with 0.01
-#                    and 1 (about 1.5 h on one core); values already run are skipped
+#                    results/one-step/): loading steps of the default sample rerun from their
+#                    committed states with cell_mass 0.01 to 10 (two) and 0.01, 1 (Table IV's), one of
+#                    the N = 1400 sample with 0.01 and 1 (about 1.5 h on one core); values already run
+#                    are skipped
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
 # the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
@@ -66,6 +67,8 @@ ONE_STEP     := OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py --s
 one-step: $(YADE)
 	$(ONE_STEP) results/default/t2RR-n300/states/09-load-p0.1334.npz --to 0.1778279410038922
 	$(ONE_STEP) results/default/t2RR-n300/states/14-load-p0.5623.npz --to 0.7498942093324554
+	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py --set cell_mass=1,0.01 \
+	  results/default/t2RR-n300/states/10-load-p0.1778.npz --to 0.2371373705661654
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py --set cell_mass=0.01,1 \
 	  results/series-n1400/t2RR-s1/states/09-load-p0.1334.npz --to 0.1778279410038922
 

@@ -1,7 +1,8 @@
-"""The report's sections on numerics (issue 6): error against run time, and the stiff and extreme cases.
+"""The report's sections on numerics (issue 6): error against run time, the stiff and extreme cases, the cell's
+dynamics in direct compressions, and single loading steps rerun with several values of a setting.
 
-Both read the studies of their tables (results/error-vs-time/, results/extremes/) and
-list the rows of the table that have not run as missing.
+The studies of tables (results/error-vs-time/, results/extremes/, results/cell-dynamics/) list the rows that have
+not run as missing; the one-step experiments (results/one-step/, yade-scripts/one_step.py) show what exists.
 """
 from __future__ import annotations
 
@@ -208,7 +209,8 @@ def one_step(results: Path, out: Path) -> list[str]:
         a2.set_xlabel("t [T]")
         a2.set_ylabel("Phi")
         state = Path(str(r.state.iloc[0]))
-        fig.suptitle(f"{state.parent.parent.name} {state.stem}: P* {r.p_from.iloc[0]:.4g} -> {r.p_to.iloc[0]:.4g}", fontsize=9)
+        fig.suptitle(f"{state.parent.parent.name} {state.stem}: P {r.p_from.iloc[0]:.4g} -> {r.p_to.iloc[0]:.4g} "
+                     "(P* with adhesion, P / K_N without)", fontsize=9)
         fig.tight_layout()
         name = f"one_step_{runs.parent.name}.png"
         plotting.save(fig, out / name)
