@@ -36,6 +36,7 @@ CHOICES = {
     "tolerances": (["tol1e-4", "ref"], "ref"),
     "N": (["n200", "ref", "n800"], "n800"),
     "cell mass (against the default)": (["cellmass0.01", "ref"], "ref"),
+    "I_a with a light cell (Fig. 7)": (["cellmass0.01", "cellmass0.01-ia0.01"], "cellmass0.01-ia0.01"),
 }
 #: the pressures at which Phi is compared, and the range of the Eq. 9 fit (lambda)
 COMPARE_AT = (0.1, 1.0)

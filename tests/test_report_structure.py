@@ -59,7 +59,7 @@ def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one
         write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400, seed=21), rows[:done], {})
         (folder / "stages.json").write_text(json.dumps([dict(stage=r["stage"]) for r in rows]))
     text = report.build(tmp_path, tmp_path / "report").read_text()
-    assert "Rows of `yade-scripts/tables/error-vs-time.table` finished: 3 of 30; unfinished: ref-s22; not started: ref-s23," in text
+    assert "Rows of `yade-scripts/tables/error-vs-time.table` finished: 3 of 33; unfinished: ref-s22; not started: ref-s23," in text
     line = next(l for l in text.splitlines() if l.startswith("| time step c | ref |"))
     cells = [c.strip() for c in line.split("|")]
     assert cells[4] == "1.00" and cells[5] == "+0.0020" and cells[6] == "+0.0020"  # wall time, Phi(0.1), Phi(1) against dt0.05

@@ -216,7 +216,12 @@ class Loading:
                     (tables/cell-dynamics.table).  With this mass the compression
                     is limited by the cell's inertia (its acceleration falls as
                     1 / N), not by I_a: each stage's summary row has its largest
-                    strain rate over the limit, max_rate_over_limit.
+                    strain rate over the limit, max_rate_over_limit.  One loading
+                    step from a common state collapses about twice as far with a
+                    cell 100 times lighter (one_step.py; N = 300 and 1400), but a
+                    whole loading from the gel gives the same curve within the
+                    seeds' scatter, with 35% fewer steps, and a first compression
+                    0.013-0.025 looser (N = 400, three seeds, error-vs-time.table).
     cell_damping    growDamping of the cell's equation of motion (PeriStressController2D, as PeriTriaxController)
                     (the grains themselves are not damped).
     e_t, e_r        restitutions of a tangential and a rolling contact viscosity
