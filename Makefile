@@ -63,14 +63,12 @@ study: $(YADE)
 bench: $(YADE)
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/benchmark.py
 
-ONE_STEP     := OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py --set cell_mass=1,0.01,0.1,10
+ONE_STEP     := OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py
 one-step: $(YADE)
-	$(ONE_STEP) results/default/t2RR-n300/states/09-load-p0.1334.npz --to 0.1778279410038922
-	$(ONE_STEP) results/default/t2RR-n300/states/14-load-p0.5623.npz --to 0.7498942093324554
-	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py --set cell_mass=1,0.01 \
-	  results/default/t2RR-n300/states/10-load-p0.1778.npz --to 0.2371373705661654
-	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py --set cell_mass=0.01,1 \
-	  results/series-n1400/t2RR-s1/states/09-load-p0.1334.npz --to 0.1778279410038922
+	$(ONE_STEP) results/default/t2RR-n300/states/09-load-p0.1334.npz --to 0.1778279410038922 --set cell_mass=1,0.01,0.1,10
+	$(ONE_STEP) results/default/t2RR-n300/states/14-load-p0.5623.npz --to 0.7498942093324554 --set cell_mass=1,0.01,0.1,10
+	$(ONE_STEP) results/default/t2RR-n300/states/10-load-p0.1778.npz --to 0.2371373705661654 --set cell_mass=1,0.01
+	$(ONE_STEP) results/series-n1400/t2RR-s1/states/09-load-p0.1334.npz --to 0.1778279410038922 --set cell_mass=0.01,1
 
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table

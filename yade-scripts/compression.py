@@ -159,6 +159,17 @@ check_time = {"s": 0.0}
 strain_rate = {"max": 0.0, "limit": 0.0}
 
 
+def reset_stage_records() -> None:
+    """Start check_time and strain_rate anew (at the start of a stage)."""
+    check_time["s"] = 0.0
+    strain_rate.update(max=0.0, limit=0.0)
+
+
+def max_rate_over_limit() -> float:
+    """The largest strain rate since reset_stage_records over its limit (NaN if no check ran)."""
+    return strain_rate["max"] / strain_rate["limit"] if strain_rate["limit"] > 0 else math.nan
+
+
 def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True, hook=None):
     """Run in chunks of interval_steps until check() is true; then, or at max_steps when not strict, return.
 
@@ -226,6 +237,7 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
     tol = tolerances(loading)
     f0 = current_f0()
     t = inertial_time(f0, p)
+    rate_limit = loading.i_a / t  # set_pressure's limit
     interval = max(1, round(loading.check_interval * t / O.dt))
     max_steps = round((loading.max_stage_time if max_time is None else max_time) * t / O.dt)
     progress = Progress(label or f"p = {p:.4g}")
@@ -240,8 +252,8 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         last["r"] = r
         rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))
         if rate >= strain_rate["max"]:
-            strain_rate.update(max=rate, limit=loading.i_a / t)  # set_pressure's limit
-        if not last["quenched"] and (quenchable(r.ratios(tol), rate, loading.i_a / t) or O.iter >= quench_step):
+            strain_rate.update(max=rate, limit=rate_limit)
+        if not last["quenched"] and (quenchable(r.ratios(tol), rate, rate_limit) or O.iter >= quench_step):
             set_viscosity(*loading.quench_damping(), loading.kr_viscous * O.materials[0].kn)
             last["quenched"] = True
         return r.equilibrated(tol), r

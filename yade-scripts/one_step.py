@@ -94,16 +94,15 @@ def settings(state: Path, assignment: str) -> tuple[dict, ContactLaw, str, list]
 def run_one(state: Path, law: ContactLaw, loading: Loading, p: float, sample: float) -> tuple[dict, list]:
     restore.scene_from_state(state, law, loading)
     phi0, wall0, iter0, time0 = measure.solid_fraction(), time.time(), O.iter, O.time
-    compression.strain_rate.update(max=0.0, limit=0.0)
+    compression.reset_stage_records()
     t_unit = compression.inertial_time(compression.current_f0(), p)
     trace = Trace(max(1, round(sample * t_unit / O.dt)), t_unit)
     res = compression.equilibrate(p, loading, f"to {p:.4g}", hook=trace)
     stress = [0.5 * (r[1] + r[2]) / p for r in trace.rows]
-    rate = compression.strain_rate
     row = dict(phi_start=phi0, phi=measure.solid_fraction(), duration=(O.time - time0) / t_unit, steps=O.iter - iter0,
                wall_time_s=round(time.time() - wall0, 2), peak_stress_over_p=max(stress, default=math.nan),
                lowest_stress_over_p=min(stress, default=math.nan), max_kinetic=max((r[4] for r in trace.rows), default=math.nan),
-               max_rate_over_limit=rate["max"] / rate["limit"] if rate["limit"] > 0 else math.nan, **measure.coordination(),
+               max_rate_over_limit=compression.max_rate_over_limit(), **measure.coordination(),
                res_force=res.force, res_moment=res.moment, res_stress=res.stress, res_kinetic=res.kinetic,
                equilibrated=res.equilibrated(compression.tolerances(loading)))
     return row, trace.rows
@@ -122,6 +121,10 @@ def main(argv):
     if runs.is_file():
         with open(runs, newline="") as f:
             done = {float(r["value"]) for r in csv.DictReader(f)}
+    state = a.state.resolve()
+    source = dict(state=str(state.relative_to(ROOT)) if state.is_relative_to(ROOT) else str(state),
+                  stage=meta.get("stage", {}).get("stage", a.state.stem),
+                  p_from=meta.get("stage", {}).get("p_star" if law.cohesive else "p_over_kn", math.nan), p_to=a.to, setting=name)
     for value, loading in loadings:
         if value in done:
             print(f"{name} = {value:g}: in {runs} already")
@@ -135,11 +138,7 @@ def main(argv):
             w = csv.writer(f)
             w.writerow(TRACE_COLUMNS)
             w.writerows(rows)
-        state = a.state.resolve()
-        row = dict(state=str(state.relative_to(ROOT)) if state.is_relative_to(ROOT) else str(state),
-                   stage=meta.get("stage", {}).get("stage", a.state.stem),
-                   p_from=meta.get("stage", {}).get("p_star" if law.cohesive else "p_over_kn", math.nan),
-                   p_to=a.to, setting=name, value=value, **row, git=git_revision(), yade=yade_version(), threads=int(O.numThreads))
+        row = dict(source, value=value, **row, git=git_revision(), yade=yade_version(), threads=int(O.numThreads))
         new = not runs.is_file()
         with open(runs, "a", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(row))

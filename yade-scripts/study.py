@@ -309,8 +309,7 @@ class Study:
         self.log(f"{self.row.description}: stage {stage.name} (from {stage.parent or 'the initial fluid'})")
         start = self._start_from(stage)
         iter0, time0, wall0 = O.iter, O.time, time.time()
-        compression.check_time["s"] = 0.0
-        compression.strain_rate.update(max=0.0, limit=0.0)
+        compression.reset_stage_records()
         try:
             res = stage.action()
         except compression.NotEquilibrated as e:
@@ -332,12 +331,11 @@ class Study:
         f0 = compression.current_f0()
         pressure = -c.goal[0] * O.cell.hSize[2, 2] if not c.dead else 0.0
         h = O.cell.hSize
-        rate = compression.strain_rate
         row = dict(stage=stage.name, parent=stage.parent or "", branch=stage.branch, pressure=pressure,
                    p_star=pressure / f0 if f0 > 0 else math.nan, p_over_kn=pressure / O.materials[0].kn, f0=f0,
                    phi=measure.solid_fraction(), **measure.coordination(),
                    steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), check_wall_s=round(compression.check_time["s"], 2),
-                   max_rate_over_limit=rate["max"] / rate["limit"] if rate["limit"] > 0 else math.nan, iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
+                   max_rate_over_limit=compression.max_rate_over_limit(), iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
                    git=git_revision(), yade=yade_version(), threads=int(O.numThreads))
         if res is None:
             row.update(res_force=math.nan, res_moment=math.nan, res_stress=math.nan, res_kinetic=math.nan, f1=math.nan, equilibrated="")
