@@ -467,6 +467,7 @@ def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
               f"![moduli]({mod})" if mod else "missing (no state with pressure yet)", "",
               f"![moduli against z*]({z_fig})" if z_fig else "", z_text, "",
               f"![moduli against K_R]({kr_fig})" if kr_fig else "Fig. 26 (several K_R): missing (no mu_R/a = 0.05 sample yet)", "",
+              *elastic.table_kr(tabs),
               *elastic.table(tabs, df), ""]
     blob = elastic.figure_blob_moduli(tabs, df, geo, out)
     parts += ["### Bulk modulus against blob size (section V B 6: B ~ xi^-3)", "",

@@ -123,7 +123,9 @@ def figure_eq17(tabs: dict, df: pd.DataFrame, out: Path) -> tuple[str | None, st
 
 
 def figure_kr(tabs: dict, out: Path) -> str | None:
-    """Moduli of the same states evaluated with several K_R (Fig. 26: mu_R/a = 0.05, K_R = 1e-2, 1e-3, 1e-4 K_N a^2)."""
+    """Moduli of the same states evaluated with several K_R, normalized by K_R as in Fig. 26 (mu_R/a = 0.05,
+    K_R = 1e-2, 1e-3, 1e-4 K_N a^2): B a^2 / K_R and G a^2 / K_R, which coincide where the moduli are
+    proportional to K_R (the loosest states, section V C)."""
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for sample, t in tabs.items():
@@ -132,19 +134,39 @@ def figure_kr(tabs: dict, out: Path) -> str | None:
             continue
         for kr, g in t.groupby("kr_over_kn_a2"):
             g = g[g.branch != "unload"]
-            line, = ax.loglog(g.p_star, g.bulk, "o-", ms=4, label=f"{sample} B, K_R = {kr:g} K_N a^2")
-            ax.loglog(g.p_star, g.shear, "s--", ms=4, mfc="none", color=line.get_color(), label=f"{sample} G")
+            line, = ax.loglog(g.p_star, g.bulk / kr, "o-", ms=4, label=f"{sample} B, K_R = {kr:g} K_N a^2")
+            ax.loglog(g.p_star, g.shear / kr, "s--", ms=4, mfc="none", color=line.get_color(), label=f"{sample} G")
             drawn = True
     if not drawn:
         plt.close(fig)
         return None
     ax.set_xlabel("P*")
-    ax.set_ylabel("modulus / K_N")
+    ax.set_ylabel("modulus a^2 / K_R")
+    ax.set_title("Fig. 26: moduli over K_R in loose states (load branch)", fontsize=9)
     ax.legend(fontsize=6)
     fig.tight_layout()
     path = out / "moduli_vs_kr.png"
     plotting.save(fig, path)
     return path.name
+
+
+def table_kr(tabs: dict) -> list[str]:
+    """Fig. 26 as numbers: B a^2 / K_R and G a^2 / K_R of each state for every K_R it was evaluated with
+    (equal along a row where the moduli are proportional to K_R)."""
+    lines = []
+    for sample, t in tabs.items():
+        t = t[t.bulk.notna() & (t.branch != "unload")]
+        krs = sorted(t.kr_over_kn_a2.unique(), reverse=True)
+        if len(krs) < 2:
+            continue
+        head = " | ".join(f"B a^2/K_R, G a^2/K_R at K_R = {kr:g}" for kr in krs)
+        lines += [f"{sample} (K_R in units of K_N a^2):", "", f"| stage | P* | Phi | {head} |", "|---|---|---|" + "---|" * len(krs)]
+        for stage, g in t.groupby("stage", sort=False):
+            g = g.set_index("kr_over_kn_a2")
+            cells = " | ".join(f"{g.bulk[kr] / kr:.3g}, {g.shear[kr] / kr:.3g}" if kr in g.index else "" for kr in krs)
+            lines.append(f"| {stage} | {g.p_star.iloc[0]:.4g} | {g.phi.iloc[0]:.4f} | {cells} |")
+        lines.append("")
+    return lines
 
 
 def figure_eq7(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:

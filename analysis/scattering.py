@@ -10,6 +10,12 @@ is the slope of log I against log k between k_lo = 2 pi / xi and the grain scale
 k_hi = 2 pi / a, and xi comes from the crossover of the fit function
     I(k) = I0 [1 + (k xi / (2 pi))^2]^(-d_F / 2)      (Fisher-Burford form),
 fitted over k < k_hi; both are returned.
+
+Validation (tests/test_geometry.py, tests/aggregate.py): off-lattice cluster-cluster aggregates of 8192 equal
+disks with a prescribed mass dimension.  At d_F = 1.5 (the paper's type 2 aggregates: 1.52) box counting gives
+1.445-1.461 (four seeds), the slope from k = 2 pi / (R_g / 2) to 2 pi / (2 a) 1.477-1.510, and the window used
+here, to 2 pi / a, 1.507-1.532.  The window's grain-scale end matters for compact aggregates: at d_F = 1.7
+(box counting 1.64-1.68) the slope to 2 pi / a is 1.49-1.54, to 2 pi / (3 a) 1.53-1.65 (single aggregates).
 """
 from __future__ import annotations
 

@@ -1,10 +1,15 @@
 """Geometry of packings (section IV): I(k), d_F and xi; pores and xi'.  Validated on random Sierpinski-type
-fractals of exact dimension, a homogeneous hard-disk fluid, and hand-built pores."""
+fractals of exact dimension, an off-lattice aggregate of disks of prescribed mass dimension, a homogeneous
+hard-disk fluid, and hand-built pores."""
 import sys
 
 import numpy as np
 import pytest
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
 
+import aggregate
 import pores
 import scattering
 from conftest import ROOT
@@ -36,6 +41,37 @@ def test_the_scattering_slope_gives_the_dimension_of_a_random_fractal(keep):
     assert scattering.slope(k, i, 2 * np.pi / 243, 2 * np.pi / 9) == pytest.approx(exact, abs=0.05)
     # the box-counting dimension, measured independently, on boxes of 3^j pixels
     assert scattering.box_counting(chis[0], [3, 9, 27, 81]) == pytest.approx(exact, abs=0.02)
+
+
+def test_an_aggregate_of_disks_is_built_touching_and_obeys_its_mass_radius_relation():
+    x = aggregate.aggregate(7, 1.5, 1.3, np.random.default_rng(3))  # 256 disks of diameter 1
+    pairs = cKDTree(x).query_pairs(1 + 1e-9, output_type="ndarray")
+    d = np.linalg.norm(x[pairs[:, 0]] - x[pairs[:, 1]], axis=1)
+    assert d.min() > 1 - 1e-9  # no overlap: every pair within a diameter is a contact
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(len(x), len(x)))
+    assert connected_components(graph, directed=False)[0] == 1  # one cluster, held by its contacts
+    assert np.sqrt(aggregate._gyration2(x)) == pytest.approx(0.5 * (256 / 1.3) ** (1 / 1.5), rel=1e-9)
+    half = x[:128]  # the first of the two clusters of the last merge obeys it too
+    assert np.sqrt(aggregate._gyration2(half)) == pytest.approx(0.5 * (128 / 1.3) ** (1 / 1.5), rel=1e-9)
+
+
+def test_the_scattering_slope_and_box_counting_give_an_aggregates_dimension_back():
+    """8192 disks, d_F = 1.5 (the paper's type 2 aggregates: 1.52).  Over seeds 11-14 box counting gave
+    1.445-1.461 and the slope from R_g / 2 to 2 a 1.477-1.510, to a (the report's window) 1.507-1.532."""
+    d_f = 1.5
+    x = aggregate.aggregate(12, d_f, 1.3, np.random.default_rng(11))
+    rg = np.sqrt(aggregate._gyration2(x))
+    side = 64 * np.ceil(1.25 * np.ptp(x, axis=0).max() / 64)  # room around the cluster, in a periodic cell
+    cell = np.array([side, side])
+    chi = scattering.indicator(x - x.mean(axis=0) + side / 2, np.full(len(x), 0.5), cell, 0.25)
+    boxes = scattering.box_counting(chi, [8, 16, 32, 64])  # boxes of 2 a to 16 a
+    k, i, _ = scattering.intensity(chi, cell, bins_per_decade=8)
+    fractal_range = scattering.slope(k, i, 2 * np.pi / (rg / 2), 2 * np.pi / 2)
+    report_window = scattering.slope(k, i, 2 * np.pi / (rg / 2), 2 * np.pi)
+    assert boxes == pytest.approx(d_f, abs=0.05)
+    assert fractal_range == pytest.approx(boxes, abs=0.05)
+    assert fractal_range == pytest.approx(d_f, abs=0.05)
+    assert report_window == pytest.approx(d_f, abs=0.05)
 
 
 def test_a_homogeneous_fluid_scatters_flat_at_small_k_and_the_grid_does_not_matter():

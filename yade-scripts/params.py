@@ -222,6 +222,8 @@ class Loading:
                     whole loading from the gel gives the same curve within the
                     seeds' scatter, with 35% fewer steps, and a first compression
                     0.013-0.025 looser (N = 400, three seeds, error-vs-time.table).
+                    The default stays 1 (README, "Decision"): it matches Tables
+                    II-III at N = 1400, at the price of an I_a that cannot bind.
     cell_damping    growDamping of the cell's equation of motion (PeriStressController2D, as PeriTriaxController)
                     (the grains themselves are not damped).
     e_t, e_r        restitutions of a tangential and a rolling contact viscosity
