@@ -13,6 +13,7 @@
 #   make bench       speed figures (results/benchmark/benchmark.md): plugin against YADE's linear
 #                    law, N = 1400 / 5600 / 11200, threads, side-by-side runs, LAMMPS if installed
 #                    (apt-get install lammps); needs the cohesionless state of the free-s1 sample
+#   make bench-moduli  the elastic-moduli solve against N, 1400 to 11200 (results/benchmark/moduli.md)
 #   make one-step    the report's "one loading step against the cell's mass" (yade-scripts/one_step.py,
 #                    results/one-step/): loading steps of the default sample rerun from their
 #                    committed states with cell_mass 0.01 to 10 (two) and 0.01, 1 (Table IV's), one of
@@ -37,7 +38,7 @@ STATES       := $(wildcard results/*/*/states/*.npz)
 ONE_STEPS    := $(wildcard results/one-step/*/*.csv)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report bench one-step clean-build
+.PHONY: deps yade which-yade run test study report bench bench-moduli one-step clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -62,6 +63,10 @@ study: $(YADE)
 
 bench: $(YADE)
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/benchmark.py
+
+# the moduli solve against N (plain Python, on a committed state): results/benchmark/moduli.md
+bench-moduli:
+	$(PYTHON) analysis/bench_moduli.py
 
 ONE_STEP     := OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/one_step.py
 one-step: $(YADE)
