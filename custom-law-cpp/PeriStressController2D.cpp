@@ -1,6 +1,7 @@
 #include "PeriStressController2D.hpp"
 #include <core/Body.hpp>
 #include <core/Bound.hpp>
+#include <core/InteractionLoop.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
 #include <pkg/common/NormShearPhys.hpp>
@@ -8,23 +9,63 @@
 
 namespace yade {
 
-YADE_PLUGIN((PeriStressController2D));
+YADE_PLUGIN((PeriStressController2D)(DiagonalStressCb));
+
+namespace {
+	//! F_x b_x and F_y b_y of one real interaction: Shop::getStress's term
+	Vector2r virialTerms(const Scene& scene, const Interaction& I)
+	{
+		const auto* nsi    = static_cast<const NormShearPhys*>(I.phys.get());
+		Vector3r    branch = (*scene.bodies)[I.getId1()]->state->pos - (*scene.bodies)[I.getId2()]->state->pos;
+		branch -= scene.cell->hSize * I.cellDist.cast<Real>();
+		const Vector3r f = nsi->normalForce + nsi->shearForce;
+		return Vector2r(f[0] * branch[0], f[1] * branch[1]);
+	}
+}
+
+IntrCallback::FuncPtr DiagonalStressCb::stepInit()
+{
+	if (!scene->isPeriodic) return nullptr;
+	sxx.reset();
+	syy.reset();
+	iter = scene->iter;
+	return &DiagonalStressCb::go;
+}
+
+void DiagonalStressCb::go(IntrCallback* self_, Interaction* I)
+{
+	auto*          self = static_cast<DiagonalStressCb*>(self_);
+	const Vector2r v    = virialTerms(*self->scene, *I);
+	self->sxx += v[0];
+	self->syy += v[1];
+}
+
+bool DiagonalStressCb::stressNow(const Scene& current, Vector2r& stress) const
+{
+	if (iter < 0 || iter != current.iter || scene != &current) return false; // not run yet, or not in this step
+	const Real volume = current.cell->hSize.determinant();
+	stress            = Vector2r(sxx.get() / volume, syy.get() / volume);
+	return true;
+}
 
 Vector2r PeriStressController2D::diagonalStress() const
 {
+	for (const auto& e : scene->engines) // the sums gathered during this step's InteractionLoop, if any
+		if (const auto* loop = dynamic_cast<const InteractionLoop*>(e.get()))
+			for (const auto& cb : loop->callbacks)
+				if (const auto* sums = dynamic_cast<const DiagonalStressCb*>(cb.get())) {
+					Vector2r stress;
+					if (sums->stressNow(*scene, stress)) return stress;
+				}
 	// Shop::getStress's sum, term by term in the same order, without its per-interaction shared_ptr copies
-	Real       sxx = 0, syy = 0;
-	const auto& h  = scene->cell->hSize;
+	Real sxx = 0, syy = 0;
 	for (const auto& I : *scene->interactions) {
 		if (!I->isReal()) continue;
-		const auto* nsi    = static_cast<const NormShearPhys*>(I->phys.get());
-		Vector3r    branch = (*scene->bodies)[I->getId1()]->state->pos - (*scene->bodies)[I->getId2()]->state->pos;
-		branch -= h * I->cellDist.cast<Real>();
-		const Vector3r f = nsi->normalForce + nsi->shearForce;
-		sxx += f[0] * branch[0];
-		syy += f[1] * branch[1];
+		const Vector2r v = virialTerms(*scene, *I);
+		sxx += v[0];
+		syy += v[1];
 	}
-	const Real volume = h.determinant();
+	const Real volume = scene->cell->hSize.determinant();
 	return Vector2r(sxx / volume, syy / volume);
 }
 

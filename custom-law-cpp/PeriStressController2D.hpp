@@ -2,12 +2,41 @@
 // YADE's PeriTriaxController (dynCell=True) that the study uses, without what it
 // does not (the contact stiffness it sums at every step for the static cell, which
 // dynCell never reads; the shared_ptr copies of Shop::getStress).
+// DiagonalStressCb gathers its stress sum during the InteractionLoop (no second pass).
 // tests/test_cell_controller.py runs both on the same scene: identical trajectories.
 #pragma once
 
+#include <core/Callbacks.hpp>
 #include <core/GlobalEngine.hpp>
+#include <lib/base/openmp-accu.hpp>
 
 namespace yade {
+
+class Interaction;
+
+//! The sum of PeriStressController2D::diagonalStress, gathered while InteractionLoop visits the interactions.
+class DiagonalStressCb : public IntrCallback {
+public:
+	OpenMPAccumulator<Real> sxx, syy; //!< sums of F_x b_x and F_y b_y over this step's real interactions [F L]
+	FuncPtr                 stepInit() override;
+	static void             go(IntrCallback*, Interaction*);
+	//! The diagonal stress [F/L^2] of the current step of `current`, if the sums belong to it
+	bool     stressNow(const Scene& current, Vector2r& stress) const;
+	Vector2r pySums() const { return Vector2r(sxx.get(), syy.get()); }
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS_INIT_CTOR_PY(DiagonalStressCb,IntrCallback,
+		"Callback of :yref:`InteractionLoop` (append it to :yref:`InteractionLoop.callbacks`) that sums, for each real "
+		"interaction right after its law, the terms of :yref:`PeriStressController2D`'s stress, :math:`F_x b_x` and :math:`F_y b_y` "
+		"(:math:`F` = normalForce + shearForce on body 2, :math:`b = x_1 - x_2` with the periodic shift). The controller then "
+		"reads the sums instead of visiting every interaction again. With one thread the terms are added in the controller's "
+		"order (bit-for-bit the same stress); with several, each thread's partial sum is added at the end.",
+		((long,iter,-1,Attr::readonly | Attr::noSave,"The step whose interactions the sums hold (-1: none yet)."))
+		, /* init */, /* ctor */,
+		/* py */ .add_property("sums",&DiagonalStressCb::pySums,"Sums of :math:`F_x b_x` and :math:`F_y b_y` over the real interactions of step :yref:`iter<DiagonalStressCb.iter>` [F L].")
+	);
+	// clang-format on
+};
+REGISTER_SERIALIZABLE(DiagonalStressCb);
 
 class PeriStressController2D : public GlobalEngine {
 public:
@@ -26,7 +55,9 @@ public:
 		":math:`d` = :yref:`growDamping<PeriStressController2D.growDamping>`, then :math:`|\\dot\\varepsilon_\\alpha|` is limited to "
 		":yref:`maxStrainRate<PeriStressController2D.maxStrainRate>` and the cell never shrinks below 2.1 times the largest body span "
 		"(the periodic collider's limit; a cell already smaller is an error). These are the equations of :yref:`PeriTriaxController` "
-		"with ``dynCell=True``, ``stressMask=0b011`` and a zero strain goal along z, in the same floating-point order.",
+		"with ``dynCell=True``, ``stressMask=0b011`` and a zero strain goal along z, in the same floating-point order. "
+		"The stress sum is taken from a :yref:`DiagonalStressCb` of the InteractionLoop when there is one (it saves a second "
+		"pass over the interactions), otherwise computed here.",
 		((Vector2r,goal,Vector2r::Zero(),,"Stress goal :math:`g` of the x and y axes, YADE's convention (force per area of the 3D cell, tension positive) [F/L^2]."))
 		((Vector2r,maxStrainRate,Vector2r::Zero(),,"Largest absolute strain rate of each axis [1/T]."))
 		((Real,mass,NaN,,"Cell mass :math:`M` of the equation of motion [F T^2/L^3 per unit strain rate, as PeriTriaxController.mass]; must be set, > 0."))

@@ -2,19 +2,22 @@
 import numpy as np
 import pytest
 from yade import O
+from yade.wrapper import DiagonalStressCb, InteractionLoop
 
 import compression
 import preparation
 from params import ContactLaw, Loading, Preparation
 
 
-def compress(reference: bool, steps: int = 20000):
+def compress(reference: bool, steps: int = 20000, callback: bool = True):
     """A 120-disk fluid (Phi 0.36) under P* = 0.1 from rest: the cell shrinks at its strain-rate
     limit (I_a = 0.5, ten times the study's, and a light cell, to be quick), contacts form, the stress passes the
     goal (the cell's equation of motion acts)."""
     law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
     compression.set_pressure(0.1, loading)
+    if not callback:  # the controller sums its stress in a second pass over the interactions
+        next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
     if reference:
         k = next(j for j, e in enumerate(O.engines) if e.label == "triax")
         engines = list(O.engines)
@@ -35,6 +38,15 @@ def test_the_plugin_cell_follows_the_trajectory_of_yades_periTriaxController_bit
     cell_ref, contacts_ref, pos_ref = compress(reference=True)
     assert contacts[-1] > 100 and cell[-1, 0] < 0.9 * cell[0, 0]  # the packing was compressed into contact
     assert np.array_equal(cell, cell_ref) and np.array_equal(contacts, contacts_ref) and np.array_equal(pos, pos_ref)
+
+
+def test_the_stress_summed_during_the_interaction_loop_gives_the_second_passs_trajectory_bit_for_bit():
+    cell, contacts, pos = compress(reference=False)
+    cb = next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks[0]
+    assert isinstance(cb, DiagonalStressCb) and cb.iter == O.iter - 1  # it ran in the last step
+    O.reset()
+    cell_2, contacts_2, pos_2 = compress(reference=False, callback=False)
+    assert np.array_equal(cell, cell_2) and np.array_equal(contacts, contacts_2) and np.array_equal(pos, pos_2)
 
 
 def test_the_plugin_cell_stress_is_yades_stress_and_a_collapsing_cell_is_stopped():

@@ -9,8 +9,9 @@ measured, not the trajectory) and stepped under the cell controller at the state
 pressure, as in the study.  Measured, each case alternated with its reference
 three times (medians):
   - the plugin law against YADE's Law2_ScGeom_FrictPhys_CundallStrack on the same packing;
-  - the plugin's cell controller (PeriStressController2D) against YADE's PeriTriaxController
-    (the same equations and trajectory) in the same scene;
+  - the plugin's cell controller (PeriStressController2D, its stress summed during the interaction
+    loop by DiagonalStressCb) against YADE's PeriTriaxController (the same equations and trajectory,
+    its own pass over the interactions) in the same scene;
   - N, 4 N and 8 N (the state tiled 1, 2 x 2, 4 x 2 times; 1400, 5600, 11200 from the
     default state): steps and contact updates per second;
   - one against two OpenMP threads, and two runs side by side against one (subprocesses);
@@ -37,6 +38,7 @@ import numpy as np  # noqa: E402
 from yade import O  # noqa: E402
 from yade.wrapper import (  # noqa: E402
     Bo1_Sphere_Aabb,
+    DiagonalStressCb,
     ForceResetter,
     FrictMat,
     Ig2_Sphere_Sphere_ScGeom,
@@ -91,15 +93,17 @@ def build(s: dict, law_kind: str) -> None:
         mat = FrictMat(young=law.kn, poisson=law.kt_over_kn, frictionAngle=float(np.arctan(law.mu)), density=1.0)
         O.materials.append(mat)
         O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=scene.VERLET_DISTANCE),
-                     InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()]),
+                     InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()],
+                                     callbacks=[DiagonalStressCb()]),  # the controller's stress summed as in the plugin's scene
                      compression.controller(loading), NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
     for (x, y), r, (vx, vy) in zip(s["pos"], s["radius"], s["vel"]):
         b = O.bodies[scene.add_disk(float(x), float(y), float(r), mat)]
         b.state.vel = (float(vx), float(vy), 0.0)
     O.dt = law.time_step(loading.dt_safety, R_MIN)
     compression.set_pressure(s["meta"]["stage"]["pressure"], loading, f0=0.0)
-    if law_kind == "plugin-yadecell":  # YADE's controller, set as the plugin's
+    if law_kind == "plugin-yadecell":  # YADE's controller, set as the plugin's, which sums its own stress
         O.engines = [compression.reference_controller(e) if e.label == "triax" else e for e in O.engines]
+        next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
     compression.advance(50)  # contacts detected, collider warmed up
 
 

@@ -15,6 +15,7 @@ from yade.wrapper import (
     Bo1_Sphere_Aabb,
     CohPowderGuard,
     CohPowderMat,
+    DiagonalStressCb,
     ForceResetter,
     Ig2_Sphere_Sphere_ScGeom,
     InsertionSortCollider,
@@ -56,11 +57,23 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
     return [
         ForceResetter(),
         InsertionSortCollider([bo1], verletDist=VERLET_DISTANCE),
-        InteractionLoop([ig2], [Ip2_CohPowderMat_CohPowderMat_CohPowderPhys()], [Law2_ScGeom_CohPowderPhys_Planar()]),
+        InteractionLoop([ig2], [Ip2_CohPowderMat_CohPowderMat_CohPowderPhys()], [Law2_ScGeom_CohPowderPhys_Planar()],
+                        callbacks=[DiagonalStressCb()]),
         CohPowderGuard(label="guard", checkPeriod=check_period, maxKineticEnergy=max_kinetic_energy),
         *extra,
         NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton"),
     ]
+
+
+def add_stress_callback() -> bool:
+    """Give the scene's InteractionLoop a DiagonalStressCb (the cell controller's stress, summed during the
+    loop instead of in a second pass) if it has none, as in scenes saved before it existed.  Returns whether
+    one was added."""
+    loop = next(e for e in O.engines if isinstance(e, InteractionLoop))
+    if any(isinstance(c, DiagonalStressCb) for c in loop.callbacks):
+        return False
+    loop.callbacks = list(loop.callbacks) + [DiagonalStressCb()]
+    return True
 
 
 #: the collider's Verlet distance [a] (YADE's default, half the smallest radius of the
