@@ -9,6 +9,8 @@ measured, not the trajectory) and stepped under the cell controller at the state
 pressure, as in the study.  Measured, each case alternated with its reference
 three times (medians):
   - the plugin law against YADE's Law2_ScGeom_FrictPhys_CundallStrack on the same packing;
+  - the plugin's engines (DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D) against YADE's
+    stock PeriTriaxController and NewtonIntegrator, at N and 4 N;
   - the plugin's cell controller (PeriStressController2D, its stress summed during the interaction
     loop by DiagonalStressCb) against YADE's PeriTriaxController (the same equations and trajectory,
     its own pass over the interactions) in the same scene;
@@ -47,6 +49,7 @@ from yade.wrapper import (  # noqa: E402
     Ip2_FrictMat_FrictMat_FrictPhys,
     Law2_ScGeom_FrictPhys_CundallStrack,
     NewtonIntegrator,
+    NewtonIntegrator2D,
 )
 
 import compression  # noqa: E402
@@ -80,12 +83,14 @@ def tiled(s: dict, nx: int, ny: int) -> dict:
 
 def build(s: dict, law_kind: str) -> None:
     """The scene of state s with the plugin law ('plugin'), the plugin law under YADE's
-    PeriTriaxController ('plugin-yadecell') or YADE's linear law ('builtin')."""
+    PeriTriaxController ('plugin-yadecell'), the plugin law with YADE's stock engines in place of the
+    plugin's (PeriTriaxController and NewtonIntegrator: 'plugin-stock', the scene before the speed work)
+    or YADE's linear law ('builtin')."""
     law = ContactLaw(**s["meta"]["law"])
     loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
     O.reset()
     scene.periodic_cell(*s["cell"])
-    if law_kind in ("plugin", "plugin-yadecell"):
+    if law_kind in ("plugin", "plugin-yadecell", "plugin-stock"):
         mat = scene.material(law)
         O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
     else:
@@ -95,15 +100,17 @@ def build(s: dict, law_kind: str) -> None:
         O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=scene.VERLET_DISTANCE),
                      InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()],
                                      callbacks=[DiagonalStressCb()]),  # the controller's stress summed as in the plugin's scene
-                     compression.controller(loading), NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+                     compression.controller(loading), NewtonIntegrator2D(damping=0.0, gravity=(0, 0, 0))]
     for (x, y), r, (vx, vy) in zip(s["pos"], s["radius"], s["vel"]):
         b = O.bodies[scene.add_disk(float(x), float(y), float(r), mat)]
         b.state.vel = (float(vx), float(vy), 0.0)
     O.dt = law.time_step(loading.dt_safety, R_MIN)
     compression.set_pressure(s["meta"]["stage"]["pressure"], loading, f0=0.0)
-    if law_kind == "plugin-yadecell":  # YADE's controller, set as the plugin's, which sums its own stress
+    if law_kind in ("plugin-yadecell", "plugin-stock"):  # YADE's controller, set as the plugin's, which sums its own stress
         O.engines = [compression.reference_controller(e) if e.label == "triax" else e for e in O.engines]
         next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
+    if law_kind == "plugin-stock":  # and YADE's integrator (the same trajectory, tests/test_newton_2d.py)
+        O.engines = [NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton") if isinstance(e, NewtonIntegrator2D) else e for e in O.engines]
     compression.advance(50)  # contacts detected, collider warmed up
 
 
@@ -213,7 +220,7 @@ run {steps}
 
 
 #: the parts of the benchmark, in the order they run
-PARTS = ("law", "cell", "sizes", "threads", "engines", "check", "lammps")
+PARTS = ("law", "cell", "stock", "sizes", "threads", "engines", "check", "lammps")
 
 
 def main(argv):
@@ -245,6 +252,14 @@ def main(argv):
         print("plugin cell controller against PeriTriaxController ...", flush=True)
         res["cell"] = alternate(s, "plugin", s, "plugin-yadecell", a.steps)
         res["cell"]["speedup"] = res["cell"]["a_steps_s"] / res["cell"]["b_steps_s"]
+    if "stock" in parts:
+        print("plugin engines against YADE's stock ones (PeriTriaxController, NewtonIntegrator) ...", flush=True)
+        res["stock"] = {}
+        for nx, ny in ((1, 1), (2, 2)):
+            t = tiled(s, nx, ny)
+            r = alternate(t, "plugin", t, "plugin-stock", max(300, a.steps // (nx * ny)))
+            r["speedup"] = r["a_steps_s"] / r["b_steps_s"]
+            res["stock"][len(t["radius"])] = r
     if "sizes" in parts:
         res["sizes"] = {}
         for nx, ny in ((1, 1), (2, 2), (4, 2)):
@@ -294,6 +309,9 @@ def markdown(r: dict) -> str:
     if "cell" in r:
         lines.append(f"| cell controller: PeriStressController2D / PeriTriaxController, steps per second | {r['cell']['speedup']:.3f} "
                      f"({r['cell']['a_steps_s']:.0f} against {r['cell']['b_steps_s']:.0f}) |")
+    for n, v in r.get("stock", {}).items():
+        lines.append(f"| N = {n}: the plugin's engines (DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D) / YADE's stock "
+                     f"ones, steps per second | {v['speedup']:.3f} ({v['a_steps_s']:.0f} against {v['b_steps_s']:.0f}) |")
     for n, v in r.get("sizes", {}).items():
         lines.append(f"| N = {n} | {v['steps_s']:.0f} steps/s, {v['contact_updates_s']:.3g} contact updates/s |")
     th, sb = r.get("threads"), r.get("side_by_side")

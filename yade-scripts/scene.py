@@ -22,7 +22,7 @@ from yade.wrapper import (
     InteractionLoop,
     Ip2_CohPowderMat_CohPowderMat_CohPowderPhys,
     Law2_ScGeom_CohPowderPhys_Planar,
-    NewtonIntegrator,
+    NewtonIntegrator2D,
 )
 
 from params import ContactLaw
@@ -61,7 +61,7 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
                         callbacks=[DiagonalStressCb()]),
         CohPowderGuard(label="guard", checkPeriod=check_period, maxKineticEnergy=max_kinetic_energy),
         *extra,
-        NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton"),
+        NewtonIntegrator2D(damping=0.0, gravity=(0, 0, 0), label="newton"),
     ]
 
 

@@ -1,0 +1,59 @@
+"""The plugin's planar integrator (NewtonIntegrator2D) against YADE's NewtonIntegrator: the same bits for positions,
+velocities and spins, in a periodic cell that the controller shrinks (the homothetic and convective terms act),
+with frictional, rolling and adhesive contacts; and YADE's integrator for what the planar one does not handle."""
+import numpy as np
+from yade import O
+from yade.wrapper import ForceResetter, NewtonIntegrator, NewtonIntegrator2D
+
+import compression
+import preparation
+from params import ContactLaw, Loading, Preparation
+
+
+def compress(yade_newton: bool, steps: int = 20000):
+    """The cell-controller test's scene: a 120-disk fluid compressed to P* = 0.1 from rest."""
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
+    compression.set_pressure(0.1, loading)
+    assert isinstance(O.engines[-1], NewtonIntegrator2D)
+    if yade_newton:
+        engines = list(O.engines)
+        engines[-1] = NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton")
+        O.engines = engines
+    trace = []
+    for _ in range(steps // 500):
+        compression.advance(500)
+        trace.append((O.cell.hSize[0, 0], O.cell.hSize[1, 1], sum(1 for i in O.interactions if i.isReal)))
+    bodies = [b.state for b in O.bodies]
+    return (np.array(trace), np.array([tuple(s.pos) for s in bodies]), np.array([tuple(s.vel) for s in bodies]),
+            np.array([tuple(s.angVel) for s in bodies]), np.array([tuple(s.ori) for s in bodies]))
+
+
+def test_the_planar_integrator_gives_yades_trajectory_bit_for_bit_without_turning_the_disks():
+    trace, pos, vel, spin, ori = compress(yade_newton=False)
+    O.reset()
+    trace_ref, pos_ref, vel_ref, spin_ref, ori_ref = compress(yade_newton=True)
+    assert trace[-1, 2] > 100 and trace[-1, 0] < 0.9 * trace[0, 0]  # compressed into contact
+    assert np.abs(spin_ref[:, 2]).max() > 0  # the disks spin
+    for ours, yades in ((trace, trace_ref), (pos, pos_ref), (vel, vel_ref), (spin, spin_ref)):
+        assert np.array_equal(ours, yades)
+    assert np.array_equal(ori, np.tile(ori[0], (len(ori), 1)))  # orientations untouched (all the initial one)
+    assert not np.array_equal(ori_ref, ori)  # where YADE's integrator turns them
+
+
+def test_what_the_planar_integrator_does_not_handle_goes_to_yades():
+    """With damping the step is YADE's own: a free disk slowed by Cundall's damping moves as under NewtonIntegrator."""
+    from yade import utils
+
+    runs = []
+    for kind in (NewtonIntegrator2D, NewtonIntegrator):
+        O.reset()
+        b = utils.sphere((0, 0, 0), 0.5)
+        b.state.blockedDOFs = "zXY"
+        O.bodies.append(b)
+        O.engines = [ForceResetter(), kind(damping=0.3, gravity=(0, -1, 0))]
+        O.dt = 1e-3
+        O.run(100, True)
+        runs.append((tuple(b.state.pos), tuple(b.state.vel)))
+    assert runs[0] == runs[1] and runs[0][1][1] < 0
+
