@@ -11,9 +11,12 @@ bool NewtonIntegrator2D::planarStep()
 {
 	if (damping != 0 || gravity != Vector3r::Zero() || scene->trackEnergy || densityScaling || mask > 0 || scene->selectedBody >= 0) return false;
 	const long n = scene->bodies->size();
-	if (n == clumpsCheckedFor) return true; // clumps come with new bodies
+	if (n == clumpsCheckedFor) return true; // clumps and aspherical shapes come with new bodies
 	for (const auto& b : *scene->bodies)
-		if (b && (b->isClump() || b->isClumpMember())) return false;
+		if (b
+		    && (b->isClump() || b->isClumpMember()
+		        || (exactAsphericalRot && b->isAspherical() && (b->state->blockedDOFs & State::DOF_RXRYRZ) == State::DOF_NONE)))
+			return false; // NewtonIntegrator's aspherical integrator would turn this body
 	clumpsCheckedFor = n;
 	return true;
 }

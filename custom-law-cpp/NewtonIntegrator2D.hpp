@@ -12,8 +12,8 @@ namespace yade {
 class NewtonIntegrator2D : public NewtonIntegrator {
 	Matrix3r dVelGrad2D = Matrix3r::Zero(); //!< change of the cell's velocity gradient over the last step
 	Vector3r dSpin2D    = Vector3r::Zero(); //!< the spin of that change (zero for a diagonal velGrad)
-	long clumpsCheckedFor = -1;    //!< number of bodies when the scene was last found free of clumps
-	//! whether this step can take the planar path: no damping, gravity, energy tracking, density scaling, mask or clumps
+	long clumpsCheckedFor = -1;    //!< number of bodies when the scene was last found free of clumps and aspherical bodies
+	//! whether this step can take the planar path: no damping, gravity, energy tracking, density scaling, mask, clumps or aspherical bodies
 	bool planarStep();
 	void integrate(const shared_ptr<Body>& b, bool homoDeformOn, bool convective);
 
@@ -30,7 +30,7 @@ public:
 		":math:`\\boldsymbol{\\omega} \\mathrel{+}= \\mathrm{spin}(L - L^-)`\n\n"
 		"(the convective and homothetic terms as NewtonIntegrator with its default ``Cell.homoDeform``), in NewtonIntegrator's "
 		"floating-point order, but the orientation :yref:`State.ori` is left as it is. A step with anything else NewtonIntegrator "
-		"handles (damping, gravity, energy tracking, density scaling, a mask, a selected body, clumps) is passed to "
+		"handles (damping, gravity, energy tracking, density scaling, a mask, a selected body, clumps, aspherical bodies) is passed to "
 		"NewtonIntegrator itself.");
 	// clang-format on
 };
