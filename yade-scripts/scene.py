@@ -22,6 +22,7 @@ from yade.wrapper import (
     InteractionLoop,
     Ip2_CohPowderMat_CohPowderMat_CohPowderPhys,
     Law2_ScGeom_CohPowderPhys_Planar,
+    NewtonIntegrator,
     NewtonIntegrator2D,
 )
 
@@ -65,15 +66,24 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
     ]
 
 
-def add_stress_callback() -> bool:
-    """Give the scene's InteractionLoop a DiagonalStressCb (the cell controller's stress, summed during the
-    loop instead of in a second pass) if it has none, as in scenes saved before it existed.  Returns whether
-    one was added."""
+def upgrade_engines() -> list[str]:
+    """Give a scene saved by an older revision (a checkpoint) the plugin's faster engines, which keep its
+    trajectory: a DiagonalStressCb in the InteractionLoop (the cell's stress summed during the loop), and
+    NewtonIntegrator2D in place of YADE's NewtonIntegrator (its state carried over; the collider's cue, the
+    largest displacement, is the same).  Returns what was changed."""
+    changed = []
     loop = next(e for e in O.engines if isinstance(e, InteractionLoop))
-    if any(isinstance(c, DiagonalStressCb) for c in loop.callbacks):
-        return False
-    loop.callbacks = list(loop.callbacks) + [DiagonalStressCb()]
-    return True
+    if not any(isinstance(c, DiagonalStressCb) for c in loop.callbacks):
+        loop.callbacks = list(loop.callbacks) + [DiagonalStressCb()]
+        changed.append("DiagonalStressCb added")
+    engines = list(O.engines)
+    for k, e in enumerate(engines):
+        if type(e) is NewtonIntegrator:
+            engines[k] = NewtonIntegrator2D(damping=e.damping, gravity=e.gravity, label=e.label, dead=e.dead, prevVelGrad=e.prevVelGrad,
+                                            maxVelocitySq=e.maxVelocitySq, warnNoForceReset=e.warnNoForceReset)
+            O.engines = engines
+            changed.append("NewtonIntegrator replaced by NewtonIntegrator2D")
+    return changed
 
 
 #: the collider's Verlet distance [a] (YADE's default, half the smallest radius of the

@@ -291,7 +291,8 @@ class Study:
                 O.load(str(checkpoint))
                 if compression.upgrade_controller():
                     self.log(f"  {checkpoint.name}: YADE's PeriTriaxController replaced by PeriStressController2D (the same equations)")
-                scene.add_stress_callback()  # the same stress, summed during the interaction loop
+                for change in scene.upgrade_engines():  # the same trajectory, faster
+                    self.log(f"  {checkpoint.name}: {change}")
                 return "checkpoint"
             except RuntimeError as e:  # YADE's binary archives follow the classes' layout
                 why = (f"cannot load the checkpoint of {stage.parent} ({e}): it was written by a build of YADE or of the "
