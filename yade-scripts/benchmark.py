@@ -9,8 +9,11 @@ measured, not the trajectory) and stepped under the cell controller at the state
 pressure, as in the study.  Measured, each case alternated with its reference
 three times (medians):
   - the plugin law against YADE's Law2_ScGeom_FrictPhys_CundallStrack on the same packing;
-  - the plugin's cell controller (PeriStressController2D) against YADE's PeriTriaxController
-    (the same equations and trajectory) in the same scene;
+  - the plugin's engines (DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D) against YADE's
+    stock PeriTriaxController and NewtonIntegrator, at N and 4 N;
+  - the plugin's cell controller (PeriStressController2D, its stress summed during the interaction
+    loop by DiagonalStressCb) against YADE's PeriTriaxController (the same equations and trajectory,
+    its own pass over the interactions) in the same scene;
   - N, 4 N and 8 N (the state tiled 1, 2 x 2, 4 x 2 times; 1400, 5600, 11200 from the
     default state): steps and contact updates per second;
   - one against two OpenMP threads, and two runs side by side against one (subprocesses);
@@ -37,6 +40,7 @@ import numpy as np  # noqa: E402
 from yade import O  # noqa: E402
 from yade.wrapper import (  # noqa: E402
     Bo1_Sphere_Aabb,
+    DiagonalStressCb,
     ForceResetter,
     FrictMat,
     Ig2_Sphere_Sphere_ScGeom,
@@ -45,6 +49,7 @@ from yade.wrapper import (  # noqa: E402
     Ip2_FrictMat_FrictMat_FrictPhys,
     Law2_ScGeom_FrictPhys_CundallStrack,
     NewtonIntegrator,
+    NewtonIntegrator2D,
 )
 
 import compression  # noqa: E402
@@ -78,12 +83,14 @@ def tiled(s: dict, nx: int, ny: int) -> dict:
 
 def build(s: dict, law_kind: str) -> None:
     """The scene of state s with the plugin law ('plugin'), the plugin law under YADE's
-    PeriTriaxController ('plugin-yadecell') or YADE's linear law ('builtin')."""
+    PeriTriaxController ('plugin-yadecell'), the plugin law with YADE's stock engines in place of the
+    plugin's (PeriTriaxController and NewtonIntegrator: 'plugin-stock', the scene before the speed work)
+    or YADE's linear law ('builtin')."""
     law = ContactLaw(**s["meta"]["law"])
     loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
     O.reset()
     scene.periodic_cell(*s["cell"])
-    if law_kind in ("plugin", "plugin-yadecell"):
+    if law_kind in ("plugin", "plugin-yadecell", "plugin-stock"):
         mat = scene.material(law)
         O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
     else:
@@ -91,15 +98,19 @@ def build(s: dict, law_kind: str) -> None:
         mat = FrictMat(young=law.kn, poisson=law.kt_over_kn, frictionAngle=float(np.arctan(law.mu)), density=1.0)
         O.materials.append(mat)
         O.engines = [ForceResetter(), InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=scene.VERLET_DISTANCE),
-                     InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()]),
-                     compression.controller(loading), NewtonIntegrator(damping=0.0, gravity=(0, 0, 0))]
+                     InteractionLoop([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()],
+                                     callbacks=[DiagonalStressCb()]),  # the controller's stress summed as in the plugin's scene
+                     compression.controller(loading), NewtonIntegrator2D(damping=0.0, gravity=(0, 0, 0))]
     for (x, y), r, (vx, vy) in zip(s["pos"], s["radius"], s["vel"]):
         b = O.bodies[scene.add_disk(float(x), float(y), float(r), mat)]
         b.state.vel = (float(vx), float(vy), 0.0)
     O.dt = law.time_step(loading.dt_safety, R_MIN)
     compression.set_pressure(s["meta"]["stage"]["pressure"], loading, f0=0.0)
-    if law_kind == "plugin-yadecell":  # YADE's controller, set as the plugin's
+    if law_kind in ("plugin-yadecell", "plugin-stock"):  # YADE's controller, set as the plugin's, which sums its own stress
         O.engines = [compression.reference_controller(e) if e.label == "triax" else e for e in O.engines]
+        next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
+    if law_kind == "plugin-stock":  # and YADE's integrator (the same trajectory, tests/test_newton_2d.py)
+        O.engines = [NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton") if isinstance(e, NewtonIntegrator2D) else e for e in O.engines]
     compression.advance(50)  # contacts detected, collider warmed up
 
 
@@ -209,7 +220,7 @@ run {steps}
 
 
 #: the parts of the benchmark, in the order they run
-PARTS = ("law", "cell", "sizes", "threads", "engines", "check", "lammps")
+PARTS = ("law", "cell", "stock", "sizes", "threads", "engines", "check", "lammps")
 
 
 def main(argv):
@@ -241,6 +252,14 @@ def main(argv):
         print("plugin cell controller against PeriTriaxController ...", flush=True)
         res["cell"] = alternate(s, "plugin", s, "plugin-yadecell", a.steps)
         res["cell"]["speedup"] = res["cell"]["a_steps_s"] / res["cell"]["b_steps_s"]
+    if "stock" in parts:
+        print("plugin engines against YADE's stock ones (PeriTriaxController, NewtonIntegrator) ...", flush=True)
+        res["stock"] = {}
+        for nx, ny in ((1, 1), (2, 2)):
+            t = tiled(s, nx, ny)
+            r = alternate(t, "plugin", t, "plugin-stock", max(300, a.steps // (nx * ny)))
+            r["speedup"] = r["a_steps_s"] / r["b_steps_s"]
+            res["stock"][len(t["radius"])] = r
     if "sizes" in parts:
         res["sizes"] = {}
         for nx, ny in ((1, 1), (2, 2), (4, 2)):
@@ -290,6 +309,9 @@ def markdown(r: dict) -> str:
     if "cell" in r:
         lines.append(f"| cell controller: PeriStressController2D / PeriTriaxController, steps per second | {r['cell']['speedup']:.3f} "
                      f"({r['cell']['a_steps_s']:.0f} against {r['cell']['b_steps_s']:.0f}) |")
+    for n, v in r.get("stock", {}).items():
+        lines.append(f"| N = {n}: the plugin's engines (DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D) / YADE's stock "
+                     f"ones, steps per second | {v['speedup']:.3f} ({v['a_steps_s']:.0f} against {v['b_steps_s']:.0f}) |")
     for n, v in r.get("sizes", {}).items():
         lines.append(f"| N = {n} | {v['steps_s']:.0f} steps/s, {v['contact_updates_s']:.3g} contact updates/s |")
     th, sb = r.get("threads"), r.get("side_by_side")

@@ -15,6 +15,7 @@ from yade.wrapper import (
     Bo1_Sphere_Aabb,
     CohPowderGuard,
     CohPowderMat,
+    DiagonalStressCb,
     ForceResetter,
     Ig2_Sphere_Sphere_ScGeom,
     InsertionSortCollider,
@@ -22,6 +23,7 @@ from yade.wrapper import (
     Ip2_CohPowderMat_CohPowderMat_CohPowderPhys,
     Law2_ScGeom_CohPowderPhys_Planar,
     NewtonIntegrator,
+    NewtonIntegrator2D,
 )
 
 from params import ContactLaw
@@ -56,11 +58,32 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
     return [
         ForceResetter(),
         InsertionSortCollider([bo1], verletDist=VERLET_DISTANCE),
-        InteractionLoop([ig2], [Ip2_CohPowderMat_CohPowderMat_CohPowderPhys()], [Law2_ScGeom_CohPowderPhys_Planar()]),
+        InteractionLoop([ig2], [Ip2_CohPowderMat_CohPowderMat_CohPowderPhys()], [Law2_ScGeom_CohPowderPhys_Planar()],
+                        callbacks=[DiagonalStressCb()]),
         CohPowderGuard(label="guard", checkPeriod=check_period, maxKineticEnergy=max_kinetic_energy),
         *extra,
-        NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton"),
+        NewtonIntegrator2D(damping=0.0, gravity=(0, 0, 0), label="newton"),
     ]
+
+
+def upgrade_engines() -> list[str]:
+    """Give a scene saved by an older revision (a checkpoint) the plugin's faster engines, which keep its
+    trajectory: a DiagonalStressCb in the InteractionLoop (the cell's stress summed during the loop), and
+    NewtonIntegrator2D in place of YADE's NewtonIntegrator (its state carried over; the collider's cue, the
+    largest displacement, is the same).  Returns what was changed."""
+    changed = []
+    loop = next(e for e in O.engines if isinstance(e, InteractionLoop))
+    if not any(isinstance(c, DiagonalStressCb) for c in loop.callbacks):
+        loop.callbacks = list(loop.callbacks) + [DiagonalStressCb()]
+        changed.append("DiagonalStressCb added")
+    engines = list(O.engines)
+    for k, e in enumerate(engines):
+        if type(e) is NewtonIntegrator:
+            engines[k] = NewtonIntegrator2D(damping=e.damping, gravity=e.gravity, label=e.label, dead=e.dead, prevVelGrad=e.prevVelGrad,
+                                            maxVelocitySq=e.maxVelocitySq, warnNoForceReset=e.warnNoForceReset)
+            O.engines = engines
+            changed.append("NewtonIntegrator replaced by NewtonIntegrator2D")
+    return changed
 
 
 #: the collider's Verlet distance [a] (YADE's default, half the smallest radius of the
