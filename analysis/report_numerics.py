@@ -49,7 +49,9 @@ def setting_of(description: str) -> str:
 
 def per_sample(g: pd.DataFrame) -> dict:
     loads = g[g.branch == "load"]
-    out = dict(wall_h=g.wall_time_s.sum() / 3600, done=len(g))
+    # the cost in disk-steps (steps x N): what a run costs whatever the build and the machine's load; the wall time
+    # depends on both (the speed work of session 7 made a step 1.2-1.4 times faster midway through this study)
+    out = dict(wall_h=g.wall_time_s.sum() / 3600, disk_steps=float(g.steps.sum() * g.n.iloc[0]), done=len(g))
     for p in COMPARE_AT:
         row = loads[(loads.p_star / p - 1).abs() < 0.02]
         out[f"phi_{p:g}"] = float(row.phi.iloc[0]) if len(row) else math.nan
@@ -77,26 +79,30 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
         vals = [v for s, v in samples.items() if setting_of(s) == setting]
         stats[setting] = {k: (np.nanmean([v[k] for v in vals]), np.nanstd([v[k] for v in vals], ddof=1) if len(vals) > 1 else math.nan, len(vals))
                           for k in vals[0]}
-    lines += ["| choice | setting | seeds | wall time per sample [h] | " + " | ".join(f"Phi(P* = {p:g}) - best" for p in COMPARE_AT)
-              + " | lambda - best | noise floor (seed std / sqrt(seeds)) of Phi(1), lambda |", "|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 2)]
+    lines += ["Cost: disk-steps (steps x N) per sample, which do not depend on the build or on the machine's load; the wall "
+              "time beside it does (samples run with the build of their stages' git revision, on a machine shared by 2-3 runs).", "",
+              "| choice | setting | seeds | disk-steps per sample [1e9] | wall time per sample [h] | "
+              + " | ".join(f"Phi(P* = {p:g}) - best" for p in COMPARE_AT)
+              + " | lambda - best | noise floor (seed std / sqrt(seeds)) of Phi(1), lambda |", "|---|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 2)]
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for choice, (settings, best) in CHOICES.items():
         if best not in stats:
-            lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(COMPARE_AT) + 4))
+            lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(COMPARE_AT) + 5))
             continue
         xs, ys = [], []
         for s in settings:
             if s not in stats:
-                lines.append(f"| {choice} | {s} | missing |" + " |" * (len(COMPARE_AT) + 3))
+                lines.append(f"| {choice} | {s} | missing |" + " |" * (len(COMPARE_AT) + 4))
                 continue
             st, b = stats[s], stats[best]
             devs = [st[f"phi_{p:g}"][0] - b[f"phi_{p:g}"][0] for p in COMPARE_AT]
             floor = [st[f"phi_{COMPARE_AT[-1]:g}"][1] / math.sqrt(st["wall_h"][2]), st["lam"][1] / math.sqrt(st["wall_h"][2])]
-            lines.append(f"| {choice} | {s} | {st['wall_h'][2]} | {st['wall_h'][0]:.2f} | " + " | ".join(f"{d:+.4f}" for d in devs)
+            lines.append(f"| {choice} | {s} | {st['wall_h'][2]} | {st['disk_steps'][0] / 1e9:.2f} | {st['wall_h'][0]:.2f} | "
+                         + " | ".join(f"{d:+.4f}" for d in devs)
                          + f" | {st['lam'][0] - b['lam'][0]:+.4f} | {floor[0]:.4f}, {floor[1]:.4f} |")
             if math.isfinite(devs[-1]):
-                xs.append(st["wall_h"][0])
+                xs.append(st["disk_steps"][0] / 1e9)
                 ys.append(abs(devs[-1]))
         if xs:
             ax.plot(xs, ys, "o-", label=choice)
@@ -105,7 +111,8 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
         plt.close(fig)
         return lines
     ax.set_ylim(bottom=0)
-    ax.set_xlabel("wall time per sample [h]")
+    rate = sum(v["disk_steps"] for v in samples.values()) / sum(v["wall_h"] for v in samples.values())  # disk-steps per hour
+    ax.set_xlabel(f"cost per sample [1e9 disk-steps]  (1e9: {1e9 / rate:.2f} h at this study's mean rate)")
     ax.set_ylabel("|Phi(P* = 1) - most accurate|")
     ax.set_yscale("symlog", linthresh=1e-4)
     ax.legend(fontsize=7)

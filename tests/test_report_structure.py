@@ -55,14 +55,16 @@ def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one
     for name, shift, wall, done in (("ref-s21", 0.002, 1.0, 18), ("dt0.05-s21", 0.0, 2.0, 18), ("dt0.05-s22", 0.0, 2.0, 18),
                                     ("ref-s22", 0.05, 1.0, 5)):  # the last one still running: not counted
         folder = tmp_path / "error-vs-time" / name
-        rows = [dict(summary_row(f"{k:02d}-load-p{q:.4g}", q, 0.5 + 0.1 * np.log10(q / 0.01) + shift), wall_time_s=wall * 3600 / len(p)) for k, q in enumerate(p)]
+        rows = [dict(summary_row(f"{k:02d}-load-p{q:.4g}", q, 0.5 + 0.1 * np.log10(q / 0.01) + shift), wall_time_s=wall * 3600 / len(p),
+                     steps=wall * 1e6 / len(p)) for k, q in enumerate(p)]
         write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400, seed=21), rows[:done], {})
         (folder / "stages.json").write_text(json.dumps([dict(stage=r["stage"]) for r in rows]))
     text = report.build(tmp_path, tmp_path / "report").read_text()
     assert "Rows of `yade-scripts/tables/error-vs-time.table` finished: 3 of 33; unfinished: ref-s22; not started: ref-s23," in text
     line = next(l for l in text.splitlines() if l.startswith("| time step c | ref |"))
     cells = [c.strip() for c in line.split("|")]
-    assert cells[4] == "1.00" and cells[5] == "+0.0020" and cells[6] == "+0.0020"  # wall time, Phi(0.1), Phi(1) against dt0.05
+    # disk-steps (1e6 steps x 400 disks), wall time, Phi(0.1), Phi(1) against dt0.05
+    assert cells[4] == "0.40" and cells[5] == "1.00" and cells[6] == "+0.0020" and cells[7] == "+0.0020"
     assert "| time step c | dt0.2 | missing |" in text
     assert "| kappa | missing (its most accurate setting kappa1e6 has not run) |" in text
 
