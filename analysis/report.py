@@ -270,7 +270,8 @@ def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
     for sample, g in sel.groupby("sample"):
         for r, s in states_of(g):
             c = coordination.split(s, max(r.f0, r.pressure))
-            rows.append(dict(case=f"{KIND_LABEL[r.kind]}{' RR' if r.rr else ''}, N = {int(r.n)}", sample=sample, p=round(r.p_star, 6),
+            rr = f" RR (mu_R/a = {r.mur_over_a:g})" if r.rr else ""
+            rows.append(dict(case=f"{KIND_LABEL[r.kind]}{rr}, N = {int(r.n)}", sample=sample, p=round(r.p_star, 6),
                              branch=r.branch, **c))
     if not rows:
         return None

@@ -122,28 +122,34 @@ def figure_eq17(tabs: dict, df: pd.DataFrame, out: Path) -> tuple[str | None, st
     return path.name, text
 
 
+#: Fig. 26's symbols: K_R / (K_N a^2) -> (colour, marker)
+FIG26_STYLE = {1e-2: ("black", "s"), 1e-3: ("red", "^"), 1e-4: ("blue", "o")}
+
+
 def figure_kr(tabs: dict, out: Path) -> str | None:
     """Moduli of the same states evaluated with several K_R, normalized by K_R as in Fig. 26 (mu_R/a = 0.05,
-    K_R = 1e-2, 1e-3, 1e-4 K_N a^2): B a^2 / K_R and G a^2 / K_R, which coincide where the moduli are
-    proportional to K_R (the loosest states, section V C)."""
+    K_R = 1e-2, 1e-3, 1e-4 K_N a^2; the paper's symbols): B a^2 / K_R (filled) and G a^2 / K_R (open), which
+    coincide where the moduli are proportional to K_R (the loosest states, section V C).  Against Phi, so that
+    the state at P = 0 is drawn too."""
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for sample, t in tabs.items():
-        t = t[t.bulk.notna() & (t.pressure > 0)]
+        t = t[t.bulk.notna() & (t.branch != "unload")]
         if t.kr_over_kn_a2.nunique() < 2:
             continue
         for kr, g in t.groupby("kr_over_kn_a2"):
-            g = g[g.branch != "unload"]
-            line, = ax.loglog(g.p_star, g.bulk / kr, "o-", ms=4, label=f"{sample} B, K_R = {kr:g} K_N a^2")
-            ax.loglog(g.p_star, g.shear / kr, "s--", ms=4, mfc="none", color=line.get_color(), label=f"{sample} G")
+            colour, marker = FIG26_STYLE.get(kr, (None, "d"))
+            g = g.sort_values("phi")
+            line, = ax.semilogy(g.phi, g.bulk / kr, marker=marker, color=colour, ms=6, ls="-", label=f"B, K_R = {kr:g} K_N a^2")
+            ax.semilogy(g.phi, g.shear / kr, marker=marker, color=line.get_color(), ms=6, mfc="none", ls="--", label=f"G, K_R = {kr:g} K_N a^2")
             drawn = True
     if not drawn:
         plt.close(fig)
         return None
-    ax.set_xlabel("P*")
+    ax.set_xlabel("Phi  (load branch from P = 0)")
     ax.set_ylabel("modulus a^2 / K_R")
-    ax.set_title("Fig. 26: moduli over K_R in loose states (load branch)", fontsize=9)
-    ax.legend(fontsize=6)
+    ax.set_title(f"Fig. 26: moduli over K_R in loose states ({', '.join(s for s, t in tabs.items() if t.kr_over_kn_a2.nunique() > 1)})", fontsize=9)
+    ax.legend(fontsize=7)
     fig.tight_layout()
     path = out / "moduli_vs_kr.png"
     plotting.save(fig, path)

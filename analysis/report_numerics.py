@@ -105,16 +105,20 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
                 xs.append(st["disk_steps"][0] / 1e9)
                 ys.append(abs(devs[-1]))
         if xs:
-            ax.plot(xs, ys, "o-", label=choice)
+            line, = ax.plot(xs, ys, "o-", label=choice)
+            b = stats[best]  # the noise floor: the best setting's seed scatter of Phi(1) over sqrt(seeds)
+            floor_best = b[f"phi_{COMPARE_AT[-1]:g}"][1] / math.sqrt(b["wall_h"][2])
+            if math.isfinite(floor_best):
+                ax.axhline(floor_best, color=line.get_color(), ls=":", lw=1)
             drawn = True
     if not drawn:  # no setting has reached P* = 1 beside its reference yet
         plt.close(fig)
         return lines
-    ax.set_ylim(bottom=0)
     rate = sum(v["disk_steps"] for v in samples.values()) / sum(v["wall_h"] for v in samples.values())  # disk-steps per hour
     ax.set_xlabel(f"cost per sample [1e9 disk-steps]  (1e9: {1e9 / rate:.2f} h at this study's mean rate)")
-    ax.set_ylabel("|Phi(P* = 1) - most accurate|")
+    ax.set_ylabel("|Phi(P* = 1) - most accurate|  (dotted: its noise floor)")
     ax.set_yscale("symlog", linthresh=1e-4)
+    ax.set_ylim(0, 2 * max(ax.get_ylim()[1], 1e-3))
     ax.legend(fontsize=7)
     fig.tight_layout()
     plotting.save(fig, out / "error_vs_time.png")
