@@ -10,6 +10,7 @@ YADE_PLUGIN((NewtonIntegrator2D));
 bool NewtonIntegrator2D::planarStep()
 {
 	if (damping != 0 || gravity != Vector3r::Zero() || scene->trackEnergy || densityScaling || mask > 0 || scene->selectedBody >= 0) return false;
+	if (warnNoForceReset && scene->forces.lastReset < scene->iter) return false; // NewtonIntegrator warns of the missing ForceResetter
 	const long n = scene->bodies->size();
 	if (n == clumpsCheckedFor) return true; // clumps and aspherical shapes come with new bodies
 	for (const auto& b : *scene->bodies)

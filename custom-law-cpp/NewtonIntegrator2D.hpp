@@ -30,8 +30,8 @@ public:
 		":math:`\\boldsymbol{\\omega} \\mathrel{+}= \\mathrm{spin}(L - L^-)`\n\n"
 		"(the convective and homothetic terms as NewtonIntegrator with its default ``Cell.homoDeform``), in NewtonIntegrator's "
 		"floating-point order, but the orientation :yref:`State.ori` is left as it is. A step with anything else NewtonIntegrator "
-		"handles (damping, gravity, energy tracking, density scaling, a mask, a selected body, clumps, aspherical bodies) is passed to "
-		"NewtonIntegrator itself.");
+		"handles (damping, gravity, energy tracking, density scaling, a mask, a selected body, clumps, aspherical bodies, "
+		"its warning of a missing ForceResetter) is passed to NewtonIntegrator itself.");
 	// clang-format on
 };
 REGISTER_SERIALIZABLE(NewtonIntegrator2D);
