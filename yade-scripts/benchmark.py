@@ -160,8 +160,9 @@ def check_and_export_shares(s: dict, loading: Loading) -> dict:
     t = time.perf_counter()
     export.write("/tmp/benchmark-export.npz")
     exported = time.perf_counter() - t
+    stage_s = float(s["meta"]["stage"]["wall_time_s"])  # the stage that wrote the state: one export per stage
     return dict(check_interval_steps=interval, check_share=check / (check + interval * per_step), export_s=exported,
-                export_share_of_interval=exported / (interval * per_step))
+                export_share_of_interval=exported / (interval * per_step), stage_s=stage_s, export_share_of_stage=exported / stage_s)
 
 
 def subprocess_rate(state: Path, threads: int, tiles: str, steps: int) -> subprocess.Popen:
@@ -322,7 +323,8 @@ def markdown(r: dict) -> str:
     ce = r.get("check_export")
     if ce:
         lines += [f"| equilibrium check, share of a check interval ({ce['check_interval_steps']} steps) | {100 * ce['check_share']:.2f} % |",
-                  f"| state export ({ce['export_s']:.3f} s), share of one check interval | {100 * ce['export_share_of_interval']:.2f} % (once per stage) |"]
+                  f"| state export ({ce['export_s']:.3f} s, once per stage), share of the stage that wrote the state ({ce['stage_s']:.0f} s) | "
+                  f"{100 * ce['export_share_of_stage']:.3f} % (of one check interval: {100 * ce['export_share_of_interval']:.2f} %) |"]
     if "engines" in r:
         lines.append("| where a step's time goes (YADE's engine timing) | " + ", ".join(f"{k} {100 * v:.0f} %" for k, v in r["engines"].items() if v >= 0.005) + " |")
     if "lammps" in r:
