@@ -5,6 +5,7 @@
 #include <core/Scene.hpp>
 #include <core/State.hpp>
 #include <pkg/common/NormShearPhys.hpp>
+#include <algorithm>
 #include <stdexcept>
 
 namespace yade {
@@ -25,7 +26,10 @@ namespace {
 
 IntrCallback::FuncPtr DiagonalStressCb::stepInit()
 {
-	if (!scene->isPeriodic) return nullptr;
+	const bool controlled = std::any_of(scene->engines.begin(), scene->engines.end(), [](const shared_ptr<Engine>& e) {
+		return !e->dead && dynamic_cast<const PeriStressController2D*>(e.get());
+	});
+	if (!scene->isPeriodic || !controlled) return nullptr; // nobody reads the sums this step (a fixed cell)
 	sxx.reset();
 	syy.reset();
 	iter = scene->iter;

@@ -29,7 +29,8 @@ public:
 		"interaction right after its law, the terms of :yref:`PeriStressController2D`'s stress, :math:`F_x b_x` and :math:`F_y b_y` "
 		"(:math:`F` = normalForce + shearForce on body 2, :math:`b = x_1 - x_2` with the periodic shift). The controller then "
 		"reads the sums instead of visiting every interaction again. With one thread the terms are added in the controller's "
-		"order (bit-for-bit the same stress); with several, each thread's partial sum is added at the end.",
+		"order (bit-for-bit the same stress); with several, each thread's partial sum is added at the end. Idle in a step "
+		"without a live PeriStressController2D (a fixed cell).",
 		((long,iter,-1,Attr::readonly | Attr::noSave,"The step whose interactions the sums hold (-1: none yet)."))
 		, /* init */, /* ctor */,
 		/* py */ .add_property("sums",&DiagonalStressCb::pySums,"Sums of :math:`F_x b_x` and :math:`F_y b_y` over the real interactions of step :yref:`iter<DiagonalStressCb.iter>` [F L].")
