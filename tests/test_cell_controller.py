@@ -49,6 +49,17 @@ def test_the_stress_summed_during_the_interaction_loop_gives_the_second_passs_tr
     assert np.array_equal(cell, cell_2) and np.array_equal(contacts, contacts_2) and np.array_equal(pos, pos_2)
 
 
+def test_the_stress_callback_is_idle_while_the_cell_is_fixed():
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)  # the controller idle (dead)
+    cb = next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks[0]
+    compression.advance(10)
+    assert cb.iter == -1  # nothing summed in a fixed cell
+    compression.set_pressure(0.1, loading)
+    compression.advance(10)
+    assert cb.iter == O.iter - 1
+
+
 def test_the_plugin_cell_stress_is_yades_stress_and_a_collapsing_cell_is_stopped():
     from yade import utils
 
