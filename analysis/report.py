@@ -467,7 +467,10 @@ def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
               "Moduli in units of K_N.", "",
               f"![moduli]({mod})" if mod else "missing (no state with pressure yet)", "",
               f"![moduli against z*]({z_fig})" if z_fig else "", z_text, "",
-              f"![moduli against K_R]({kr_fig})" if kr_fig else "Fig. 26 (several K_R): missing (no mu_R/a = 0.05 sample yet)", "",
+              "### Fig. 26: moduli over K_R in loose states", "",
+              "The same states evaluated with K_R = 1e-2, 1e-3 and 1e-4 K_N a^2 (the sample's own: 1e-2): where the moduli are "
+              "proportional to K_R (the paper: approximately, in the loosest states; section V C) the three symbols coincide.", "",
+              f"![moduli against K_R]({kr_fig})" if kr_fig else "missing (no mu_R/a = 0.05 sample yet)", "",
               *elastic.table_kr(tabs),
               *elastic.table(tabs, df), ""]
     blob = elastic.figure_blob_moduli(tabs, df, geo, out)
