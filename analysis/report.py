@@ -507,6 +507,7 @@ def build(results: Path, out: Path) -> Path:
         else:
             parts += physics_sections(df, out)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
+                  "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
                   "## Stiff and extreme cases (issue 6)", "", *numerics.extremes(every, results), "",
                   "## The cell's dynamics and the solid fraction of direct compressions", "",
                   *numerics.cell_dynamics(every, {"cohesionless": paper("Phi", "cohesionless noRR P/K_N=1e-5"),

@@ -125,6 +125,44 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
     return lines + ["", "![error against run time](error_vs_time.png)"]
 
 
+#: numerical settings that must be the defaults for a sample to enter the steps-against-N table
+DEFAULT_NUMERICS = ("dt_safety", "i_a", "cell_mass", "cell_damping", "tol_force", "tol_moment", "tol_stress", "tol_kinetic",
+                    "check_interval", "e_t", "e_r", "quench_zeta", "p_factor")
+
+
+def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
+    """How the work to equilibrium grows with N (issue 6): type 2 samples with the main series' RR (mu_R/a = 0.005)
+    and every numerical setting at its default, the steps and simulated time of their loading stages from P* = 0.01
+    to p_top, and of their preparation (aggregation, P = 0)."""
+    from params import ContactLaw, Loading, Preparation
+
+    loading0, law0, prep0 = Loading(), ContactLaw(mur_over_a=0.005), Preparation(kind="type2")
+    rows = []
+    for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample") if len(df) else []:
+        params = json.loads((Path(g.folder.iloc[0]) / "parameters.json").read_text())
+        if any(params["loading"].get(k) != getattr(loading0, k) for k in DEFAULT_NUMERICS) or params["law"]["kappa"] != law0.kappa \
+                or params["preparation"]["v0_over_vstar"] != prep0.v0_over_vstar or params["preparation"]["first_pressure"] != prep0.first_pressure:
+            continue
+        loads = g[(g.branch == "load") & (g.p_star <= p_top * 1.001)]
+        prep = g[g.branch == "prep"]
+        if not len(loads) or loads.p_star.max() < p_top * 0.999:
+            continue  # not loaded that far yet
+        rows.append(dict(n=int(g.n.iloc[0]), sample=sample, load_steps=loads.steps.sum(), load_t=loads.sim_time.sum(), stages=len(loads),
+                         prep_steps=prep.steps.sum(), prep_t=prep.sim_time.sum()))
+    if not rows:
+        return ["missing (no type 2 sample with the default numerics loaded to P* = 1.334 yet)"]
+    t = pd.DataFrame(rows)
+    lines = [f"Type 2 samples, mu_R/a = 0.005, every numerical setting at its default; loading P* = 0.01 to {p_top:g} "
+             f"({t.stages.iloc[0]} stages). Steps in millions, simulated time in T0 (mean +- seeds' std where there are several).", "",
+             "| N | samples | loading steps [M] | loading time [T0] | steps per stage [M] | preparation steps [M] | preparation time [T0] |",
+             "|---|---|---|---|---|---|---|"]
+    fmt = lambda x: f"{x.mean():.3g}" + (f" +- {x.std(ddof=1):.2g}" if len(x) > 1 else "")  # noqa: E731
+    for n, h in t.groupby("n"):
+        lines.append(f"| {n} | {len(h)} | {fmt(h.load_steps / 1e6)} | {fmt(h.load_t)} | {fmt(h.load_steps / h.stages / 1e6)} | "
+                     f"{fmt(h.prep_steps / 1e6)} | {fmt(h.prep_t)} |")
+    return lines
+
+
 def extremes(df: pd.DataFrame, results: Path) -> list[str]:
     table = TABLES / "extremes.table"
     rows = check_table(table)

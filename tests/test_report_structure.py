@@ -67,6 +67,8 @@ def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one
     assert cells[4] == "0.40" and cells[5] == "1.00" and cells[6] == "+0.0020" and cells[7] == "+0.0020"
     assert "| time step c | dt0.2 | missing |" in text
     assert "| kappa | missing (its most accurate setting kappa1e6 has not run) |" in text
+    # steps against N: the three samples loaded to P* = 1.334 (their parameters.json: the default numerics), 1, 2, 2 M steps
+    assert "| 400 | 3 | 1.67 +- 0.58 |" in text
 
 
 def test_a_failed_stage_is_listed_with_its_message(tmp_path):
