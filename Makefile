@@ -11,7 +11,8 @@
 #                    the table is checked first, and rerunning resumes each row
 #   make report      results/report/report.md (+ PNGs) from whatever runs results/ holds
 #   make bench       speed figures (results/benchmark/benchmark.md): plugin against YADE's linear
-#                    law, N = 1400 / 5600 / 11200, threads, side-by-side runs, LAMMPS if installed
+#                    law, the plugin's engines against YADE's stock ones, N = 1400 / 5600 / 11200,
+#                    threads, side-by-side runs, LAMMPS if installed
 #                    (apt-get install lammps); needs the cohesionless state of the free-s1 sample
 #   make bench-moduli  the elastic-moduli solve against N, 1400 to 11200 (results/benchmark/moduli.md)
 #   make one-step    the report's "one loading step against the cell's mass" (yade-scripts/one_step.py,
