@@ -146,6 +146,17 @@ def provenance(df: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def not_started(results: Path) -> list[str]:
+    """The rows of each table under yade-scripts/tables with no sample folder under results/<table>/ yet."""
+    lines = []
+    for table in sorted(numerics.TABLES.glob("*.table")):
+        rows = [r.description for r in numerics.check_table(table)]
+        missing = [d for d in rows if not (Path(results) / table.stem / d / "summary.csv").is_file()]
+        if missing:
+            lines.append(f"- {table.stem} ({len(rows) - len(missing)} of {len(rows)} started): {', '.join(missing)}")
+    return lines or ["- none"]
+
+
 def failures(results: Path) -> list[str]:
     """Samples whose last attempt at a stage failed (their failure.json), with the message."""
     lines = []
@@ -500,8 +511,9 @@ def build(results: Path, out: Path) -> Path:
     if every.empty:
         parts += ["No study under results/ yet.", "", *one_step]
     else:
-        parts += ["## Samples and provenance", "", provenance(every), "", "Stages that failed (the sample stopped there; its earlier states stand):", "",
-                  *failures(results), ""]
+        parts += ["## Samples and provenance", "", provenance(every), "",
+                  "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
+                  "Stages that failed (the sample stopped there; its earlier states stand):", "", *failures(results), ""]
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:
