@@ -3,7 +3,7 @@ velocities and spins, in a periodic cell that the controller shrinks (the homoth
 with frictional, rolling and adhesive contacts; and YADE's integrator for what the planar one does not handle."""
 import numpy as np
 from yade import O
-from yade.wrapper import ForceResetter, InteractionLoop, NewtonIntegrator, NewtonIntegrator2D
+from yade.wrapper import ForceResetter, InsertionSortCollider, InteractionLoop, NewtonIntegrator, NewtonIntegrator2D
 
 import compression
 import preparation
@@ -74,3 +74,29 @@ def test_a_checkpoint_with_yades_engines_carries_on_the_same_under_the_plugins(t
     assert scene.upgrade_engines() == [] and isinstance(O.engines[-1], NewtonIntegrator2D)
     compression.advance(5000)
     assert np.array_equal(np.array([tuple(b.state.pos) for b in O.bodies]), under_yade[0]) and O.cell.hSize[0, 0] == under_yade[1]
+    # the collider follows the new integrator (it keeps a reference to the one that tells it when to run)
+    collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
+    assert collider.newton is not None and isinstance(collider.newton, NewtonIntegrator2D)
+
+
+def test_after_the_upgrade_the_collider_still_finds_new_contacts(tmp_path):
+    """A packing compressed further after the upgrade makes new contacts, and the trajectory stays YADE's: the
+    collider must run again (it did not when it kept the replaced integrator: disks passed through each other)."""
+    import scene
+    from params import Loading
+
+    compress(yade_newton=True, steps=4000)  # still loose: the next compression makes many contacts
+    next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
+    O.save(str(tmp_path / "old.yade.gz"))
+    runs = []
+    for upgrade in (False, True):
+        O.load(str(tmp_path / "old.yade.gz"))
+        if upgrade:
+            scene.upgrade_engines()
+        collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
+        runs_before = collider.numAction
+        compression.set_pressure(1.0, Loading(i_a=0.5, cell_mass=1e-3))
+        compression.advance(16000)
+        runs.append((np.array([tuple(b.state.pos) for b in O.bodies]), sum(1 for i in O.interactions if i.isReal), collider.numAction - runs_before))
+    assert runs[0][2] > 1000 and abs(runs[1][2] - runs[0][2]) <= 1  # the collider ran as often (once more or less: it looks for the integrator again)
+    assert runs[1][1] == runs[0][1] and np.array_equal(runs[1][0], runs[0][0])

@@ -83,6 +83,12 @@ def upgrade_engines() -> list[str]:
                                             maxVelocitySq=e.maxVelocitySq, warnNoForceReset=e.warnNoForceReset)
             O.engines = engines
             changed.append("NewtonIntegrator replaced by NewtonIntegrator2D")
+    # The collider keeps (and saves in checkpoints) a reference to the integrator whose largest displacement tells it
+    # when to run: left on a replaced one, it would never run again and new contacts would go undetected (a scene
+    # upgraded by revision e462767 saved such a reference).  Reset, it finds the scene's integrator at its next run.
+    for c in O.engines:
+        if isinstance(c, InsertionSortCollider):
+            c.newton = None
     return changed
 
 
