@@ -90,3 +90,18 @@ def test_a_checkpoint_with_yades_controller_carries_on_the_same_under_the_plugin
     assert compression.upgrade_controller() and not compression.upgrade_controller()
     compression.advance(5000)
     assert np.array_equal(np.array([tuple(b.state.pos) for b in O.bodies]), under_yade[0]) and O.cell.hSize[0, 0] == under_yade[1]
+
+
+def test_disks_passing_through_each_other_stop_the_stage_with_a_clear_message():
+    """With no contact ever detected (the collider switched off) the fluid is compressed through itself: the stage
+    stops once Phi exceeds what any packing of these disks reaches, instead of going on with overlapping disks."""
+    from yade.wrapper import InsertionSortCollider
+
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
+    compression.advance(10)
+    next(e for e in O.engines if isinstance(e, InsertionSortCollider)).dead = True
+    for i in O.interactions:  # nothing holds the disks apart any more
+        O.interactions.erase(i.id1, i.id2)
+    with pytest.raises(RuntimeError, match="solid fraction [0-9.]+ above 0.95 .* the disks pass through each other"):
+        compression.equilibrate(0.1, loading, label="test", max_time=5000)

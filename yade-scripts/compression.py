@@ -151,6 +151,11 @@ def advance(steps: int, hook=None) -> None:
             hook()
 
 
+#: a solid fraction no packing of the study's disks reaches: in the plane they fill at most about 0.91 with the
+#: overlaps of a stiff contact (aP / K_N = 1.3e-3 a at the paper's highest pressure); above this, contacts are going
+#: undetected or the cell is collapsing, and the stage stops (its last saved state kept)
+MAX_SOLID_FRACTION = 0.95
+
 #: wall time spent in the checks of run_checking since the last reset [s] (the study reports it per stage)
 check_time = {"s": 0.0}
 
@@ -180,6 +185,10 @@ def run_checking(check, interval_steps: int, max_steps: int, what: str, progress
     while True:
         advance(interval_steps, hook)
         t = time.time()
+        phi = measure.solid_fraction()
+        if phi > MAX_SOLID_FRACTION:
+            raise RuntimeError(f"{what}: solid fraction {phi:.3f} above {MAX_SOLID_FRACTION} at iteration {O.iter}: the disks pass "
+                               "through each other (contacts not detected) or the cell collapsed")
         done, result = check()
         check_time["s"] += time.time() - t
         if done:
