@@ -74,28 +74,34 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
              + (f"; not started: {', '.join(missing)}" if missing else "") + ".", ""]
     if not samples:
         return lines
-    stats = {}
-    for setting in sorted({setting_of(s) for s in samples}):
-        vals = [v for s, v in samples.items() if setting_of(s) == setting]
-        stats[setting] = {k: (np.nanmean([v[k] for v in vals]), np.nanstd([v[k] for v in vals], ddof=1) if len(vals) > 1 else math.nan, len(vals))
-                          for k in vals[0]}
+    seeds = {}  # setting -> {seed: values}
+    for name, v in samples.items():
+        seeds.setdefault(setting_of(name), {})[name.rsplit("-s", 1)[1]] = v
+
+    def stats_of(setting: str, only) -> dict:
+        """(mean, seeds' std, count) of each value over the setting's samples of the seeds `only`."""
+        vals = [v for seed, v in seeds[setting].items() if seed in only]
+        return {k: (np.nanmean([v[k] for v in vals]), np.nanstd([v[k] for v in vals], ddof=1) if len(vals) > 1 else math.nan, len(vals))
+                for k in vals[0]}
     lines += ["Cost: disk-steps (steps x N) per sample, which do not depend on the build or on the machine's load; the wall "
               "time beside it does (samples run with the build of their stages' git revision, on a machine shared by 2-3 runs).", "",
+              "Each setting is compared with the most accurate one on the seeds both have run.", "",
               "| choice | setting | seeds | disk-steps per sample [1e9] | wall time per sample [h] | "
               + " | ".join(f"Phi(P* = {p:g}) - best" for p in COMPARE_AT)
               + " | lambda - best | noise floor (seed std / sqrt(seeds)) of Phi(1), lambda |", "|---|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 2)]
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for choice, (settings, best) in CHOICES.items():
-        if best not in stats:
+        if best not in seeds:
             lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(COMPARE_AT) + 5))
             continue
         xs, ys = [], []
         for s in settings:
-            if s not in stats:
+            common = set(seeds.get(s, {})) & set(seeds[best])  # compared seed by seed: the same seeds on both sides
+            if not common:
                 lines.append(f"| {choice} | {s} | missing |" + " |" * (len(COMPARE_AT) + 4))
                 continue
-            st, b = stats[s], stats[best]
+            st, b = stats_of(s, common), stats_of(best, common)
             devs = [st[f"phi_{p:g}"][0] - b[f"phi_{p:g}"][0] for p in COMPARE_AT]
             floor = [st[f"phi_{COMPARE_AT[-1]:g}"][1] / math.sqrt(st["wall_h"][2]), st["lam"][1] / math.sqrt(st["wall_h"][2])]
             lines.append(f"| {choice} | {s} | {st['wall_h'][2]} | {st['disk_steps'][0] / 1e9:.2f} | {st['wall_h'][0]:.2f} | "
@@ -106,7 +112,7 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
                 ys.append(abs(devs[-1]))
         if xs:
             line, = ax.plot(xs, ys, "o-", label=choice)
-            b = stats[best]  # the noise floor: the best setting's seed scatter of Phi(1) over sqrt(seeds)
+            b = stats_of(best, set(seeds[best]))  # the noise floor: the best setting's seed scatter of Phi(1) over sqrt(seeds)
             floor_best = b[f"phi_{COMPARE_AT[-1]:g}"][1] / math.sqrt(b["wall_h"][2])
             if math.isfinite(floor_best):
                 ax.axhline(floor_best, color=line.get_color(), ls=":", lw=1)
