@@ -18,6 +18,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 import moduli  # noqa: E402
+import moduli_table  # noqa: E402
 import stiffness  # noqa: E402
 from state import load  # noqa: E402
 
@@ -44,9 +45,9 @@ def main(argv) -> None:
         sys.exit(f"error: no state file {path}")
     s = load(path)
     law = s.meta["law"]
-    kn = law["kappa"]  # a = F0 = 1, as moduli_table.row_for
-    kt, kr = law["kt_over_kn"] * kn, (law["kr_over_kn_a2"] * kn if law["mur_over_a"] > 0 else 0.0)
-    b = stiffness.bonds_of(s, kn, kt, kr, 1.0 if law["cohesive"] else 0.0, law["d0_over_a"])
+    own_kr = law["kr_over_kn_a2"] if law["mur_over_a"] > 0 else 0.0  # the sample's own K_R (none without RR)
+    kn, kt, kr, f0 = moduli_table.stiffnesses(law, own_kr)
+    b = stiffness.bonds_of(s, kn, kt, kr, f0, law["d0_over_a"])
     lines = [f"# Elastic moduli solve time against N ({time.strftime('%Y-%m-%d %H:%M')}, one process)", "",
              f"State: {path.relative_to(ROOT) if path.is_relative_to(ROOT) else path} (Phi = {s.meta['stage']['phi']:.4f}), "
              "tiled; medians of three solves.", "",

@@ -38,10 +38,14 @@ def kr_values(law: dict) -> list[float]:
     return sorted({law["kr_over_kn_a2"], *FIG26_KR.get(law["mur_over_a"], ())}, reverse=True)
 
 
+def stiffnesses(law: dict, kr_over_kn_a2: float) -> tuple[float, float, float, float]:
+    """K_N, K_T, K_R and F0 of a sample's law (its parameters.json "law"), K_R = kr_over_kn_a2 K_N a^2; a = F0 = 1."""
+    kn = law["kappa"]
+    return kn, law["kt_over_kn"] * kn, kr_over_kn_a2 * kn, 1.0 if law["cohesive"] else 0.0
+
+
 def row_for(s, summary_row: dict, law: dict, kr_over_kn_a2: float) -> dict:
-    kn = law["kappa"]  # a = F0 = 1
-    kt, kr = law["kt_over_kn"] * kn, kr_over_kn_a2 * kn
-    f0 = 1.0 if law["cohesive"] else 0.0
+    kn, kt, kr, f0 = stiffnesses(law, kr_over_kn_a2)
     f1 = max(f0, summary_row["pressure"])
     phi = np.pi * (s.radius**2).sum() / (s.cell[0] * s.cell[1])
     z = coordination.split(s, f1)["z"]

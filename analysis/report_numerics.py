@@ -47,6 +47,10 @@ def setting_of(description: str) -> str:
     return description.rsplit("-s", 1)[0]
 
 
+def seed_of(description: str) -> str:
+    return description.rsplit("-s", 1)[1]
+
+
 def per_sample(g: pd.DataFrame) -> dict:
     loads = g[g.branch == "load"]
     # the cost in disk-steps (steps x N): what a run costs whatever the build and the machine's load; the wall time
@@ -76,7 +80,7 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
         return lines
     seeds = {}  # setting -> {seed: values}
     for name, v in samples.items():
-        seeds.setdefault(setting_of(name), {})[name.rsplit("-s", 1)[1]] = v
+        seeds.setdefault(setting_of(name), {})[seed_of(name)] = v
 
     def stats_of(setting: str, only) -> dict:
         """(mean, seeds' std, count) of each value over the setting's samples of the seeds `only`."""
