@@ -134,14 +134,16 @@ def check_share(g: pd.DataFrame) -> str:
 
 
 def provenance(df: pd.DataFrame) -> str:
-    lines = ["| study | sample | kind | RR mu_R/a | N | seed | program | stages done / planned | steps | simulated time [T0] | wall time [h] | equilibrium checks [% of wall] | git | YADE | threads |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| study | sample | kind | RR mu_R/a | N | seed | program | stages done / planned | steps | simulated time [T0] | wall time [h] | equilibrium checks [% of wall] | git | plugin built from | YADE | threads |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for (study, sample), g in df.groupby(["study", "sample"], sort=True):
         planned = expected_stages(g.folder.iloc[0])
         gits = ", ".join(sorted(set(g.git.astype(str))))
+        # the plugin's build revision, recorded since the install is stamped (rows before it: unrecorded)
+        plugins = ", ".join(sorted(set(g.plugin.fillna("unrecorded").astype(str)))) if "plugin" in g else "unrecorded"
         lines.append(f"| {study} | {sample} | {KIND_LABEL[g.kind.iloc[0]]} | {g.mur_over_a.iloc[0]:g} | {g.n.iloc[0]} | {g.seed.iloc[0]} | "
                      f"{g.program.iloc[0]} | {len(g)} / {planned if planned else '?'} | {int(g.steps.sum())} | {g.sim_time.sum():.0f} | "
-                     f"{g.wall_time_s.sum() / 3600:.2f} | {check_share(g)} | {gits} | {', '.join(sorted(set(g.yade.astype(str))))} | "
+                     f"{g.wall_time_s.sum() / 3600:.2f} | {check_share(g)} | {gits} | {plugins} | {', '.join(sorted(set(g.yade.astype(str))))} | "
                      f"{', '.join(sorted(set(g.threads.astype(str))))} |")
     return "\n".join(lines)
 

@@ -68,5 +68,15 @@ t0=$(date +%s)
 (cd "$build" && make -j"$jobs" install > "$work/make.log" 2>&1) \
     || { grep -B2 -A12 -m3 "error" "$work/make.log" >&2 || tail -40 "$work/make.log" >&2;
          echo "build-yade: make failed, see $work/make.log" >&2; exit 1; }
+# Stamp the install with its plugin's provenance, which the study records beside every stage: the revision
+# of the clone it was built from ('+dirty' if custom-law-cpp differed from it) and the hash of the plugin
+# sources compiled in (sha256 of custom-law-cpp/*.cpp and *.hpp concatenated in C-locale name order), which
+# the study compares with the sources of the tree it runs from.
+rev=$(git -C "$root" rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
+git -C "$root" diff --quiet HEAD -- custom-law-cpp 2>/dev/null || rev="$rev+dirty"
+sources=$(cd "$here" && ls *.cpp *.hpp | LC_ALL=C sort)
+sha=$(cd "$here" && cat $sources | sha256sum | cut -c1-16)
+mkdir -p "$prefix/share"
+printf '%s %s\n' "$rev" "$sha" > "$prefix/share/cohesive-plugin-build"
 echo "build-yade: YADE with plugin installed in $prefix ($(( $(date +%s) - t0 )) s)" >&2
 ccache -s 2>/dev/null | grep -iE "hits|misses" | head -3 >&2 || true

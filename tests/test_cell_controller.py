@@ -6,6 +6,7 @@ from yade.wrapper import DiagonalStressCb, InteractionLoop
 
 import compression
 import preparation
+import scene
 from params import ContactLaw, Loading, Preparation
 
 
@@ -80,14 +81,14 @@ def test_the_plugin_cell_stress_is_yades_stress_and_a_collapsing_cell_is_stopped
 
 
 def test_a_checkpoint_with_yades_controller_carries_on_the_same_under_the_plugins(tmp_path):
-    """Checkpoints of older revisions hold PeriTriaxController: compression.upgrade_controller swaps it."""
+    """Checkpoints of older revisions hold PeriTriaxController: scene.upgrade_engines swaps it."""
     compress(reference=True, steps=10000)
     O.save(str(tmp_path / "old.yade.gz"))
     O.load(str(tmp_path / "old.yade.gz"))  # both from the checkpoint: a loaded scene re-sorts its interactions
     compression.advance(5000)
     under_yade = np.array([tuple(b.state.pos) for b in O.bodies]), O.cell.hSize[0, 0]
     O.load(str(tmp_path / "old.yade.gz"))
-    assert compression.upgrade_controller() and not compression.upgrade_controller()
+    assert scene.upgrade_engines() == ["PeriTriaxController replaced by PeriStressController2D"] and scene.upgrade_engines() == []
     compression.advance(5000)
     assert np.array_equal(np.array([tuple(b.state.pos) for b in O.bodies]), under_yade[0]) and O.cell.hSize[0, 0] == under_yade[1]
 

@@ -382,3 +382,26 @@ def test_a_one_step_run_with_bad_input_stops_before_simulating(reference, tmp_pa
     bad = run_one_step(folder / "states" / "missing.npz", "--to", 0.0178, "--set", "cell_mass=1", "--out", tmp_path / "c", timeout=60)
     assert bad.returncode != 0 and "no state file" in bad.stderr
     assert not any((tmp_path / d).exists() for d in "abc")
+
+
+def test_the_plugin_build_stamp_tells_an_install_built_from_other_sources(tmp_path):
+    """build-yade.sh stamps the install with its revision and the hash of the plugin sources; the study reads the
+    stamp back and marks it '+stale' once a source differs.  The hash is computed by the script's own line."""
+    from study import PLUGIN_STAMP, plugin_build_of, plugin_sources_hash
+
+    folder = tmp_path / "custom-law-cpp"
+    folder.mkdir()
+    for name, text in [("B.hpp", "b"), ("a.cpp", "a"), ("Z.cpp", "z")]:
+        (folder / name).write_text(text)
+    lines = [line for line in (ROOT / "custom-law-cpp" / "build-yade.sh").read_text().splitlines() if line.startswith(("sources=", "sha="))]
+    assert len(lines) == 2
+    sha = subprocess.run(["bash", "-c", "\n".join([f'here="{folder}"', *lines, 'echo "$sha"'])], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert sha == plugin_sources_hash(folder) and len(sha) == 16
+    prefix = tmp_path / "install"
+    assert plugin_build_of(prefix, folder) == "unstamped"
+    (prefix / PLUGIN_STAMP).parent.mkdir(parents=True)
+    (prefix / PLUGIN_STAMP).write_text(f"0123456789ab {sha}\n")
+    assert plugin_build_of(prefix, folder) == "0123456789ab"
+    (folder / "a.cpp").write_text("a changed")
+    assert plugin_build_of(prefix, folder) == "0123456789ab+stale"

@@ -58,7 +58,7 @@ import measure  # noqa: E402
 import scene  # noqa: E402
 from params import ContactLaw, Loading  # noqa: E402
 from preparation import R_MIN  # noqa: E402
-from study import ROOT, git_revision, yade_version  # noqa: E402
+from study import ROOT, git_revision, plugin_build, yade_version  # noqa: E402
 
 DEFAULT_STATE = ROOT / "results" / "series-n1400" / "free-s1" / "states" / "00-load-p1e-05.npz"
 
@@ -243,7 +243,7 @@ def main(argv):
     if parts - set(PARTS):
         raise SystemExit(f"error: --only takes some of {','.join(PARTS)}, not {','.join(sorted(parts - set(PARTS)))}")
     res = dict(state=str(state.relative_to(ROOT) if state.is_absolute() and ROOT in state.parents else state), steps=a.steps, git=git_revision(),
-               yade=yade_version(), yade_threads=int(O.numThreads), machine_cores=os.cpu_count(), date=time.strftime("%Y-%m-%d %H:%M"),
+               plugin=plugin_build(), yade=yade_version(), yade_threads=int(O.numThreads), machine_cores=os.cpu_count(), date=time.strftime("%Y-%m-%d %H:%M"),
                n=len(s["radius"]), load_average=os.getloadavg()[0])
     if "law" in parts:
         print("plugin law against Law2_ScGeom_FrictPhys_CundallStrack, N = 1400 ...", flush=True)
@@ -298,7 +298,7 @@ def main(argv):
 
 def markdown(r: dict) -> str:
     """The figures of r as a table; parts not measured are left out."""
-    lines = [f"# Benchmark ({r['date']}, git {r['git']}, YADE {r['yade']}, {r['machine_cores']} cores, load average "
+    lines = [f"# Benchmark ({r['date']}, git {r['git']}, plugin built from {r.get('plugin', 'unrecorded')}, YADE {r['yade']}, {r['machine_cores']} cores, load average "
              f"{r['load_average']:.2f} at the start: other processes share the cores)", "",
              f"State: {r['state']}; {r['steps']} steps per measurement, medians of 3 alternated rounds.", "",
              "| measure | value |", "|---|---|"]

@@ -68,20 +68,6 @@ def reference_controller(c: PeriStressController2D) -> PeriTriaxController:
     )
 
 
-def upgrade_controller() -> bool:
-    """Scenes saved before PeriStressController2D (checkpoints of older revisions) hold YADE's
-    PeriTriaxController: replace it by the plugin's, set alike (the same trajectory, tested).
-    Returns whether there was one."""
-    engines = list(O.engines)
-    for k, e in enumerate(engines):
-        if isinstance(e, PeriTriaxController):
-            engines[k] = PeriStressController2D(label=e.label, goal=(e.goal[0], e.goal[1]), maxStrainRate=(e.maxStrainRate[0], e.maxStrainRate[1]),
-                                                mass=e.mass, growDamping=e.growDamping, dead=e.dead)
-            O.engines = engines
-            return True
-    return False
-
-
 def the_controller() -> PeriStressController2D:
     for e in O.engines:
         if isinstance(e, PeriStressController2D):

@@ -24,6 +24,8 @@ from yade.wrapper import (
     Law2_ScGeom_CohPowderPhys_Planar,
     NewtonIntegrator,
     NewtonIntegrator2D,
+    PeriStressController2D,
+    PeriTriaxController,
 )
 
 from params import ContactLaw
@@ -67,11 +69,19 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
 
 
 def upgrade_engines() -> list[str]:
-    """Give a scene saved by an older revision (a checkpoint) the plugin's faster engines, which keep its
-    trajectory: a DiagonalStressCb in the InteractionLoop (the cell's stress summed during the loop), and
+    """Give a scene saved by an older revision (a checkpoint) the plugin's engines, which keep its trajectory
+    (each tested): PeriStressController2D in place of YADE's PeriTriaxController (set alike: the same
+    equations), a DiagonalStressCb in the InteractionLoop (the cell's stress summed during the loop), and
     NewtonIntegrator2D in place of YADE's NewtonIntegrator (its state carried over; the collider's cue, the
     largest displacement, is the same).  Returns what was changed."""
     changed = []
+    engines = list(O.engines)
+    for k, e in enumerate(engines):
+        if isinstance(e, PeriTriaxController):
+            engines[k] = PeriStressController2D(label=e.label, goal=(e.goal[0], e.goal[1]), maxStrainRate=(e.maxStrainRate[0], e.maxStrainRate[1]),
+                                                mass=e.mass, growDamping=e.growDamping, dead=e.dead)
+            O.engines = engines
+            changed.append("PeriTriaxController replaced by PeriStressController2D")
     loop = next(e for e in O.engines if isinstance(e, InteractionLoop))
     if not any(isinstance(c, DiagonalStressCb) for c in loop.callbacks):
         loop.callbacks = list(loop.callbacks) + [DiagonalStressCb()]

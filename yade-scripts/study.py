@@ -28,6 +28,7 @@ from __future__ import annotations
 import csv
 import dataclasses
 import functools
+import hashlib
 import json
 import math
 import os
@@ -53,7 +54,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SUMMARY_COLUMNS = (
     "stage", "parent", "branch", "pressure", "p_star", "p_over_kn", "f0", "phi", "z", "z_contacts", "n_distant",
     "res_force", "res_moment", "res_stress", "res_kinetic", "f1", "equilibrated",
-    "steps", "sim_time", "wall_time_s", "check_wall_s", "max_rate_over_limit", "iter", "cell_l1", "cell_l2", "git", "yade", "threads", "start",
+    "steps", "sim_time", "wall_time_s", "check_wall_s", "max_rate_over_limit", "iter", "cell_l1", "cell_l2", "git", "plugin", "yade", "threads", "start",
 )
 
 
@@ -174,6 +175,36 @@ def git_revision() -> str:
 CODE = ("custom-law-cpp", "yade-scripts", "analysis", "Makefile")
 
 
+#: the file in which custom-law-cpp/build-yade.sh stamps an install: "<revision> <sources hash>"
+PLUGIN_STAMP = Path("share") / "cohesive-plugin-build"
+
+
+def plugin_sources_hash(folder: Path = ROOT / "custom-law-cpp") -> str:
+    """The hash build-yade.sh stamps: sha256 of the folder's *.cpp and *.hpp concatenated in name order (16 hex digits)."""
+    h = hashlib.sha256()
+    for f in sorted(list(folder.glob("*.cpp")) + list(folder.glob("*.hpp")), key=lambda f: f.name.encode()):
+        h.update(f.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def plugin_build_of(prefix: Path, folder: Path = ROOT / "custom-law-cpp") -> str:
+    """The revision the plugin of the YADE install at `prefix` was built from, as build-yade.sh stamped it;
+    '+stale' if the plugin sources in `folder` differ from the ones compiled in (the install needs `make yade`),
+    'unstamped' for an install built before the stamp existed."""
+    stamp = Path(prefix) / PLUGIN_STAMP
+    if not stamp.is_file():
+        return "unstamped"
+    revision, sources = stamp.read_text().split()
+    return revision + ("" if sources == plugin_sources_hash(folder) else "+stale")
+
+
+@functools.lru_cache(maxsize=None)
+def plugin_build() -> str:
+    """plugin_build_of the running YADE, against this tree's plugin sources."""
+    import yade.config
+    return plugin_build_of(Path(yade.config.prefix))
+
+
 def yade_version() -> str:
     import yade.config
     return str(yade.config.version)
@@ -225,6 +256,9 @@ class Study:
         self.by_name = {s.name: s for s in self.stages}
         self.summary = self.out / "summary.csv"
         git_revision()  # read now, when this process's code is imported
+        if plugin_build().endswith("+stale"):
+            log(f"WARNING: the plugin compiled into this YADE ({plugin_build()}) was built from other sources than "
+                f"{ROOT / 'custom-law-cpp'}: run `make yade`; the summary records the plugin's build revision")
 
     def checkpoint(self, name: str) -> Path:
         return self.out / "checkpoints" / f"{name}.yade.gz"
@@ -289,8 +323,6 @@ class Study:
         if checkpoint.is_file():
             try:
                 O.load(str(checkpoint))
-                if compression.upgrade_controller():
-                    self.log(f"  {checkpoint.name}: YADE's PeriTriaxController replaced by PeriStressController2D (the same equations)")
                 for change in scene.upgrade_engines():  # the same trajectory, faster
                     self.log(f"  {checkpoint.name}: {change}")
                 return "checkpoint"
@@ -339,7 +371,7 @@ class Study:
                    phi=measure.solid_fraction(), **measure.coordination(),
                    steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), check_wall_s=round(compression.check_time["s"], 2),
                    max_rate_over_limit=compression.max_rate_over_limit(), iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
-                   git=git_revision(), yade=yade_version(), threads=int(O.numThreads))
+                   git=git_revision(), plugin=plugin_build(), yade=yade_version(), threads=int(O.numThreads))
         if res is None:
             row.update(res_force=math.nan, res_moment=math.nan, res_stress=math.nan, res_kinetic=math.nan, f1=math.nan, equilibrated="")
         else:
