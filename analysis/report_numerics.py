@@ -24,6 +24,7 @@ from samples import expected_stages  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "yade-scripts"))
+from params import ContactLaw, Loading, Preparation  # noqa: E402  (plain Python: the parameters and their defaults)
 from table import check_table  # noqa: E402  (plain Python: the rows of a table)
 
 TABLES = ROOT / "yade-scripts" / "tables"
@@ -87,37 +88,57 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
         vals = [v for seed, v in seeds[setting].items() if seed in only]
         return {k: (np.nanmean([v[k] for v in vals]), np.nanstd([v[k] for v in vals], ddof=1) if len(vals) > 1 else math.nan, len(vals))
                 for k in vals[0]}
+    def pooled_std(settings: list[str], key: str) -> float:
+        """The sample-to-sample scatter of `key`, pooled over the settings' seeds (each setting about its own mean)."""
+        ss, dof = 0.0, 0
+        for st in settings:
+            vals = np.array([v[key] for v in seeds.get(st, {}).values()], dtype=float)
+            vals = vals[np.isfinite(vals)]
+            if len(vals) > 1:
+                ss, dof = ss + ((vals - vals.mean()) ** 2).sum(), dof + len(vals) - 1
+        return math.sqrt(ss / dof) if dof else math.nan
+
+    phi_top = f"phi_{COMPARE_AT[-1]:g}"
     lines += ["Cost: disk-steps (steps x N) per sample, which do not depend on the build or on the machine's load; the wall "
               "time beside it does (samples run with the build of their stages' git revision, on a machine shared by 2-3 runs).", "",
-              "Each setting is compared with the most accurate one on the seeds both have run.", "",
+              "Each setting is compared with the most accurate one on the seeds both have run. A change of a setting changes "
+              "the sample (the aggregation and every rearrangement are chaotic), so a difference of means over n seeds has the "
+              "noise floor s sqrt(2 / n), s the sample-to-sample scatter pooled over the choice's settings; a deviation is "
+              "called resolved when it exceeds twice that floor. Tolerances and I_a change the trajectory less (the same "
+              "aggregate, the same steps until a stage ends earlier or the cap binds): for them the floor is an upper bound.", "",
               "| choice | setting | seeds | disk-steps per sample [1e9] | wall time per sample [h] | "
               + " | ".join(f"Phi(P* = {p:g}) - best" for p in COMPARE_AT)
-              + " | lambda - best | noise floor (seed std / sqrt(seeds)) of Phi(1), lambda |", "|---|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 2)]
+              + " | lambda - best | noise floor s sqrt(2/n) of Phi(1), lambda | deviation of Phi(1), lambda |",
+              "|---|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 3)]
+    verdict = lambda d, f: "-" if not (math.isfinite(d) and math.isfinite(f)) else ("none" if d == 0 else  # noqa: E731
+                                                                                      "resolved" if abs(d) > 2 * f else "within noise")
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for choice, (settings, best) in CHOICES.items():
         if best not in seeds:
-            lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(COMPARE_AT) + 5))
+            lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(COMPARE_AT) + 6))
             continue
         xs, ys = [], []
+        spread = (pooled_std(settings, phi_top), pooled_std(settings, "lam"))
         for s in settings:
             common = set(seeds.get(s, {})) & set(seeds[best])  # compared seed by seed: the same seeds on both sides
             if not common:
-                lines.append(f"| {choice} | {s} | missing |" + " |" * (len(COMPARE_AT) + 4))
+                lines.append(f"| {choice} | {s} | missing |" + " |" * (len(COMPARE_AT) + 5))
                 continue
             st, b = stats_of(s, common), stats_of(best, common)
             devs = [st[f"phi_{p:g}"][0] - b[f"phi_{p:g}"][0] for p in COMPARE_AT]
-            floor = [st[f"phi_{COMPARE_AT[-1]:g}"][1] / math.sqrt(st["wall_h"][2]), st["lam"][1] / math.sqrt(st["wall_h"][2])]
-            lines.append(f"| {choice} | {s} | {st['wall_h'][2]} | {st['disk_steps'][0] / 1e9:.2f} | {st['wall_h'][0]:.2f} | "
+            n = st["wall_h"][2]
+            floor = [x * math.sqrt(2 / n) for x in spread]
+            dlam = st["lam"][0] - b["lam"][0]
+            lines.append(f"| {choice} | {s} | {n} | {st['disk_steps'][0] / 1e9:.2f} | {st['wall_h'][0]:.2f} | "
                          + " | ".join(f"{d:+.4f}" for d in devs)
-                         + f" | {st['lam'][0] - b['lam'][0]:+.4f} | {floor[0]:.4f}, {floor[1]:.4f} |")
+                         + f" | {dlam:+.4f} | {floor[0]:.4f}, {floor[1]:.4f} | {verdict(devs[-1], floor[0])}, {verdict(dlam, floor[1])} |")
             if math.isfinite(devs[-1]):
                 xs.append(st["disk_steps"][0] / 1e9)
                 ys.append(abs(devs[-1]))
         if xs:
             line, = ax.plot(xs, ys, "o-", label=choice)
-            b = stats_of(best, set(seeds[best]))  # the noise floor: the best setting's seed scatter of Phi(1) over sqrt(seeds)
-            floor_best = b[f"phi_{COMPARE_AT[-1]:g}"][1] / math.sqrt(b["wall_h"][2])
+            floor_best = spread[0] * math.sqrt(2 / len(seeds[best]))  # the noise floor of a difference over the best's seeds
             if math.isfinite(floor_best):
                 ax.axhline(floor_best, color=line.get_color(), ls=":", lw=1)
             drawn = True
@@ -126,7 +147,7 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
         return lines
     rate = sum(v["disk_steps"] for v in samples.values()) / sum(v["wall_h"] for v in samples.values())  # disk-steps per hour
     ax.set_xlabel(f"cost per sample [1e9 disk-steps]  (1e9: {1e9 / rate:.2f} h at this study's mean rate)")
-    ax.set_ylabel("|Phi(P* = 1) - most accurate|  (dotted: its noise floor)")
+    ax.set_ylabel("|Phi(P* = 1) - most accurate|  (dotted: noise floor s sqrt(2/n))")
     ax.set_yscale("symlog", linthresh=1e-4)
     ax.set_ylim(0, 2 * max(ax.get_ylim()[1], 1e-3))
     ax.legend(fontsize=7)
@@ -144,8 +165,6 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
     """How the work to equilibrium grows with N (issue 6): type 2 samples with the main series' RR (mu_R/a = 0.005)
     and every numerical setting at its default, the steps and simulated time of their loading stages from P* = 0.01
     to p_top, and of their preparation (aggregation, P = 0)."""
-    from params import ContactLaw, Loading, Preparation
-
     loading0, law0, prep0 = Loading(), ContactLaw(mur_over_a=0.005), Preparation(kind="type2")
     rows = []
     for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample") if len(df) else []:
@@ -242,25 +261,28 @@ def one_step(results: Path, out: Path) -> list[str]:
              "packing equilibrated as a stage of the study does, with one setting changed. Stress: the mean of the two "
              "diagonal 2D stresses (compression positive) over the imposed P, sampled every 0.05 inertial times (the figures "
              "show its running mean over one inertial time T, the table its extremes). The paper gives neither the mass of its "
-             "cell nor its damping; the study's default is cell_mass 1 (the disks' total mass).", "",
-             "| state | step | setting | value | Phi before | Phi after | Delta Phi | duration [T] | stress / P (lowest, highest) | "
-             "largest kinetic energy per grain [F0 a] | largest strain rate / limit | equilibrated | wall [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "cell nor its damping; the study's default is cell_mass 1 (the disks' total mass). The time-step factor "
+             "dt_safety = 0.1000001, a relative change of 1e-6 that no discretisation error can follow, shows how far the "
+             "step's chaos alone moves Phi: the floor against which the other values are read.", "",
+             "| state | step | setting | value | Phi before | Phi after | Delta Phi | Phi after - default's | duration [T] | "
+             "stress / P (lowest, highest) | largest kinetic energy per grain [F0 a] | largest strain rate / limit | equilibrated | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     figures = []
     for runs in cases:
         r = pd.read_csv(runs).sort_values("value")
+        default = r[r.value == getattr(Loading(), r.setting.iloc[0], math.nan)].phi
         for _, x in r.iterrows():
-            lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {x.setting} | {x.value:g} | {x.phi_start:.4f} | {x.phi:.4f} | "
-                         f"{x.phi - x.phi_start:+.4f} | {x.duration:.1f} | {x.lowest_stress_over_p:.2f}, {x.peak_stress_over_p:.2f} | "
+            lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {x.setting} | {x.value:.7g} | {x.phi_start:.4f} | {x.phi:.4f} | "
+                         f"{x.phi - x.phi_start:+.4f} | {f'{x.phi - default.iloc[0]:+.4f}' if len(default) else '-'} | {x.duration:.1f} | {x.lowest_stress_over_p:.2f}, {x.peak_stress_over_p:.2f} | "
                          f"{x.max_kinetic:.2g} | {x.max_rate_over_limit:.3f} | {x.equilibrated} | {x.wall_time_s:.0f} |")
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
         for k, (_, x) in enumerate(r.iterrows()):
-            t = pd.read_csv(runs.parent / f"trace-{x.value:g}.csv")
+            t = pd.read_csv(runs.parent / f"trace-{x.value:.10g}.csv")
             colour = plt.cm.viridis(0.85 * k / max(1, len(r) - 1))
             stress = 0.5 * (t.sigma1 + t.sigma2) / x.p_to
             window = max(1, int(round(1.0 / max(t.t.diff().median(), 1e-9))))  # one inertial time
             a1.plot(t.t, stress.rolling(window, center=True, min_periods=1).mean(), color=colour, lw=1.0,
-                    label=f"{x.setting} = {x.value:g}")
+                    label=f"{x.setting} = {x.value:.7g}")
             a2.plot(t.t, t.phi, color=colour, lw=1.2)
         a1.axhline(1, color="k", lw=0.5, ls=":")
         a1.set_xlabel("t [T]")

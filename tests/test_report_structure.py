@@ -136,7 +136,8 @@ def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_pa
 
 
 def test_the_one_step_experiment_lists_each_value_with_its_collapse_and_draws_its_traces(tmp_path):
-    """A hand-made one-step folder (two cell masses): Delta Phi, the stress range and the figure, values in order."""
+    """A hand-made one-step folder (two cell masses): Delta Phi, the change from the default's (cell_mass 1), the stress
+    range and the figure, values in order."""
     folder = tmp_path / "one-step" / "t2RR-n300-09-load-p0.1334-cell_mass"
     folder.mkdir(parents=True)
     base = dict(state="results/default/t2RR-n300/states/09-load-p0.1334.npz", stage="09-load-p0.1334", p_from=0.1334, p_to=0.1778,
@@ -150,6 +151,6 @@ def test_the_one_step_experiment_lists_each_value_with_its_collapse_and_draws_it
                           rate1=0 * t, rate2=0 * t)).to_csv(folder / f"trace-{v}.csv", index=False)
     text = report.build(tmp_path, tmp_path / "report").read_text()
     lines = [l for l in text.splitlines() if l.startswith("| results/default/t2RR-n300/states/09-load-p0.1334.npz")]
-    assert len(lines) == 2 and "| cell_mass | 0.01 | 0.6189 | 0.6885 | +0.0696 | 21.8 | 0.39, 1.87 |" in lines[0]
-    assert "| cell_mass | 1 | 0.6189 | 0.6524 | +0.0335 | 45.0 | 0.36, 1.77 |" in lines[1]
+    assert len(lines) == 2 and "| cell_mass | 0.01 | 0.6189 | 0.6885 | +0.0696 | +0.0361 | 21.8 | 0.39, 1.87 |" in lines[0]
+    assert "| cell_mass | 1 | 0.6189 | 0.6524 | +0.0335 | +0.0000 | 45.0 | 0.36, 1.77 |" in lines[1]
     assert (tmp_path / "report" / "one_step_t2RR-n300-09-load-p0.1334-cell_mass.png").is_file()

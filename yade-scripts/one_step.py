@@ -11,7 +11,7 @@ without) exactly as a stage of the study is (compression.equilibrate), while the
 2D stress (force per unit length, compression positive), Phi, the kinetic energy per grain
 and the cell's strain rates are recorded every --sample inertial times.
 
-FOLDER (default results/one-step/<sample>-<stage>-<NAME>/) receives trace-<V>.csv per value
+FOLDER (default results/one-step/<sample>-<stage>-<NAME>/) receives trace-<V>.csv per value (V to 10 digits)
 (t in inertial times T from the start; sigma1, sigma2 in the scene's units, a = m = 1 and F0 = 1
 with adhesion) and runs.csv (not summary.csv: this is no study), one row per value: Phi before
 and after, the step's duration, the highest and lowest stress over P on the way (the mean of
@@ -127,14 +127,14 @@ def main(argv):
                   p_from=meta.get("stage", {}).get("p_star" if law.cohesive else "p_over_kn", math.nan), p_to=a.to, setting=name)
     for value, loading in loadings:
         if value in done:
-            print(f"{name} = {value:g}: in {runs} already")
+            print(f"{name} = {value:.10g}: in {runs} already")
             continue
-        print(f"{a.state.name} -> {a.to:g}, {name} = {value:g}", flush=True)
+        print(f"{a.state.name} -> {a.to:g}, {name} = {value:.10g}", flush=True)
         try:
             row, rows = run_one(a.state, law, loading, p, a.sample)
         except (compression.NotEquilibrated, RuntimeError) as e:
-            sys.exit(f"error: {name} = {value:g}: {e}")
-        with open(out / f"trace-{value:g}.csv", "w", newline="") as f:
+            sys.exit(f"error: {name} = {value:.10g}: {e}")
+        with open(out / f"trace-{value:.10g}.csv", "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(TRACE_COLUMNS)
             w.writerows(rows)
