@@ -261,16 +261,22 @@ def one_step(results: Path, out: Path) -> list[str]:
              "packing equilibrated as a stage of the study does, with one setting changed. Stress: the mean of the two "
              "diagonal 2D stresses (compression positive) over the imposed P, sampled every 0.05 inertial times (the figures "
              "show its running mean over one inertial time T, the table its extremes). The paper gives neither the mass of its "
-             "cell nor its damping; the study's default is cell_mass 1 (the disks' total mass). The time-step factor "
-             "dt_safety = 0.1000001, a relative change of 1e-6 that no discretisation error can follow, shows how far the "
-             "step's chaos alone moves Phi: the floor against which the other values are read.", "",
+             "cell nor its damping; the study's default is cell_mass 1 (the disks' total mass). Values within 1e-5 of the "
+             "default (time-step factors 0.0999998-0.1000002: changes no discretisation error can follow) are replicas: their "
+             "spread shows how far the step's chaos alone moves Phi, the floor against which the other values are read.", "",
              "| state | step | setting | value | Phi before | Phi after | Delta Phi | Phi after - default's | duration [T] | "
              "stress / P (lowest, highest) | largest kinetic energy per grain [F0 a] | largest strain rate / limit | equilibrated | wall [s] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    figures = []
+    figures, replicas = [], []
     for runs in cases:
         r = pd.read_csv(runs).sort_values("value")
-        default = r[r.value == getattr(Loading(), r.setting.iloc[0], math.nan)].phi
+        value0 = getattr(Loading(), r.setting.iloc[0], math.nan)
+        default = r[r.value == value0].phi
+        same = r[(r.value / value0 - 1).abs() < 1e-5]
+        if len(same) > 1:
+            replicas.append(f"- {runs.parent.name}: {len(same)} replicas of {r.setting.iloc[0]} = {value0:g}, Phi after "
+                            f"{same.phi.mean():.4f} +- {same.phi.std(ddof=1):.4f} (range {same.phi.min():.4f}-{same.phi.max():.4f}), "
+                            f"duration {same.duration.min():.0f}-{same.duration.max():.0f} T")
         for _, x in r.iterrows():
             lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {x.setting} | {x.value:.7g} | {x.phi_start:.4f} | {x.phi:.4f} | "
                          f"{x.phi - x.phi_start:+.4f} | {f'{x.phi - default.iloc[0]:+.4f}' if len(default) else '-'} | {x.duration:.1f} | {x.lowest_stress_over_p:.2f}, {x.peak_stress_over_p:.2f} | "
@@ -297,4 +303,6 @@ def one_step(results: Path, out: Path) -> list[str]:
         name = f"one_step_{runs.parent.name}.png"
         plotting.save(fig, out / name)
         figures.append(f"![{runs.parent.name}]({name})")
+    if replicas:
+        lines += ["", "The step's chaos:", "", *replicas]
     return lines + ["", *figures]

@@ -136,21 +136,25 @@ def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_pa
 
 
 def test_the_one_step_experiment_lists_each_value_with_its_collapse_and_draws_its_traces(tmp_path):
-    """A hand-made one-step folder (two cell masses): Delta Phi, the change from the default's (cell_mass 1), the stress
-    range and the figure, values in order."""
+    """A hand-made one-step folder (two cell masses and a replica of the default): Delta Phi, the change from the
+    default's (cell_mass 1), the stress range, the replicas' spread and the figure, values in order."""
     folder = tmp_path / "one-step" / "t2RR-n300-09-load-p0.1334-cell_mass"
     folder.mkdir(parents=True)
     base = dict(state="results/default/t2RR-n300/states/09-load-p0.1334.npz", stage="09-load-p0.1334", p_from=0.1334, p_to=0.1778,
                 setting="cell_mass", phi_start=0.6189, steps=1000, max_rate_over_limit=0.1, equilibrated=True, wall_time_s=30.0)
     rows = [dict(base, value=1.0, phi=0.6524, duration=45.0, lowest_stress_over_p=0.36, peak_stress_over_p=1.77, max_kinetic=1e-4),
-            dict(base, value=0.01, phi=0.6885, duration=21.8, lowest_stress_over_p=0.39, peak_stress_over_p=1.87, max_kinetic=2e-3)]
+            dict(base, value=0.01, phi=0.6885, duration=21.8, lowest_stress_over_p=0.39, peak_stress_over_p=1.87, max_kinetic=2e-3),
+            dict(base, value=1.000001, phi=0.6624, duration=40.0, lowest_stress_over_p=0.36, peak_stress_over_p=1.77, max_kinetic=1e-4)]
     pd.DataFrame(rows).to_csv(folder / "runs.csv", index=False)
     t = np.arange(0, 20, 0.05)
-    for v in ("1", "0.01"):
+    for v in ("1", "0.01", "1.000001"):
         pd.DataFrame(dict(t=t, sigma1=0.1778 * np.ones_like(t), sigma2=0.1778 * np.ones_like(t), phi=0.62 + 0 * t, kinetic=0 * t,
                           rate1=0 * t, rate2=0 * t)).to_csv(folder / f"trace-{v}.csv", index=False)
     text = report.build(tmp_path, tmp_path / "report").read_text()
     lines = [l for l in text.splitlines() if l.startswith("| results/default/t2RR-n300/states/09-load-p0.1334.npz")]
-    assert len(lines) == 2 and "| cell_mass | 0.01 | 0.6189 | 0.6885 | +0.0696 | +0.0361 | 21.8 | 0.39, 1.87 |" in lines[0]
+    assert len(lines) == 3 and "| cell_mass | 0.01 | 0.6189 | 0.6885 | +0.0696 | +0.0361 | 21.8 | 0.39, 1.87 |" in lines[0]
     assert "| cell_mass | 1 | 0.6189 | 0.6524 | +0.0335 | +0.0000 | 45.0 | 0.36, 1.77 |" in lines[1]
+    assert "| cell_mass | 1.000001 | 0.6189 | 0.6624 | +0.0435 | +0.0100 |" in lines[2]
+    # the default and its replica: their spread, the step's chaos (std of 0.6524 and 0.6624: 0.0071)
+    assert "2 replicas of cell_mass = 1, Phi after 0.6574 +- 0.0071 (range 0.6524-0.6624)" in text
     assert (tmp_path / "report" / "one_step_t2RR-n300-09-load-p0.1334-cell_mass.png").is_file()
