@@ -405,3 +405,16 @@ def test_the_plugin_build_stamp_tells_an_install_built_from_other_sources(tmp_pa
     assert plugin_build_of(prefix, folder) == "0123456789ab"
     (folder / "a.cpp").write_text("a changed")
     assert plugin_build_of(prefix, folder) == "0123456789ab+stale"
+
+
+def test_a_row_with_a_new_column_rewrites_the_file_with_the_union_and_keeps_the_old_rows(tmp_path):
+    """Summaries and one-step runs written by an older version gain a column (as 'plugin' did) without losing rows."""
+    from study import append_row
+
+    path = tmp_path / "runs.csv"
+    append_row(path, dict(value=0.1, phi=0.6524442912560537), columns=("value",))
+    append_row(path, dict(value=0.2, phi=0.6))
+    append_row(path, dict(value=0.05, phi=0.65, plugin="abc"))
+    df = pd.read_csv(path)
+    assert list(df.columns) == ["value", "phi", "plugin"] and list(df.value) == [0.1, 0.2, 0.05]
+    assert df.phi[0] == 0.6524442912560537 and df.plugin.isna().tolist() == [True, True, False]

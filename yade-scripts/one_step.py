@@ -11,14 +11,15 @@ without) exactly as a stage of the study is (compression.equilibrate), while the
 2D stress (force per unit length, compression positive), Phi, the kinetic energy per grain
 and the cell's strain rates are recorded every --sample inertial times.
 
-FOLDER (default results/one-step/<sample>-<stage>-<NAME>/) receives trace-<V>.csv per value (V to 10 digits)
-(t in inertial times T from the start; sigma1, sigma2 in the scene's units, a = m = 1 and F0 = 1
-with adhesion) and runs.csv (not summary.csv: this is no study), one row per value: Phi before
-and after, the step's duration, the highest and lowest stress over P on the way (the mean of
-the two axes), the largest kinetic energy per grain, the largest strain rate over its limit,
-the residuals, git revision, YADE version, threads.  A value already in runs.csv is not rerun;
-every value is checked before any simulation; a value whose step does not reach equilibrium
-stops the run with its reason, the rows already written stay.
+FOLDER (default results/one-step/<sample>-<stage>-<NAME>/) receives trace-<V>.csv per value
+(V to 10 digits; t in inertial times T from the start; sigma1, sigma2 in the scene's units,
+a = m = 1 and F0 = 1 with adhesion) and runs.csv (not summary.csv: this is no study), one row
+per value: Phi before and after, the step's duration, the highest and lowest stress over P on
+the way (the mean of the two axes), the largest kinetic energy per grain, the largest strain
+rate over its limit, the residuals, git revision, the plugin's build revision, YADE version,
+threads.  A value already in runs.csv is not rerun; every value is checked before any
+simulation; a value whose step does not reach equilibrium stops the run with its reason, the
+rows already written stay.
 """
 import argparse
 import csv
@@ -37,7 +38,7 @@ import compression  # noqa: E402
 import measure  # noqa: E402
 import restore  # noqa: E402
 from params import ContactLaw, Loading, ParameterError  # noqa: E402
-from study import ROOT, git_revision, yade_version  # noqa: E402
+from study import ROOT, append_row, git_revision, plugin_build, yade_version  # noqa: E402
 
 TRACE_COLUMNS = ("t", "sigma1", "sigma2", "phi", "kinetic", "rate1", "rate2")
 
@@ -138,13 +139,8 @@ def main(argv):
             w = csv.writer(f)
             w.writerow(TRACE_COLUMNS)
             w.writerows(rows)
-        row = dict(source, value=value, **row, git=git_revision(), yade=yade_version(), threads=int(O.numThreads))
-        new = not runs.is_file()
-        with open(runs, "a", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(row))
-            if new:
-                w.writeheader()
-            w.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
+        row = dict(source, value=value, **row, git=git_revision(), plugin=plugin_build(), yade=yade_version(), threads=int(O.numThreads))
+        append_row(runs, row)
         print(f"  Phi {row['phi_start']:.4f} -> {row['phi']:.4f} in {row['duration']:.1f} T ({row['wall_time_s']:.0f} s), "
               f"stress/P from {row['lowest_stress_over_p']:.2f} to {row['peak_stress_over_p']:.2f}", flush=True)
 

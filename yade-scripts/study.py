@@ -245,6 +245,28 @@ def newer_parameters(theirs: dict, mine: dict, row: Row) -> list[str] | None:
     return None if set(theirs) - set(mine) else added
 
 
+def append_row(path: Path, row: dict, columns=()) -> None:
+    """Append a row to a csv file (floats written exactly, by repr), `columns` first; a file written with other columns
+    (by an older version) is rewritten with the union, its rows kept."""
+    row = {k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()}
+    old, columns = [], list(columns) + [k for k in row if k not in columns]
+    if path.is_file():
+        with open(path, newline="") as f:
+            reader = csv.DictReader(f)
+            old = list(reader)
+            columns += [c for c in (reader.fieldnames or []) if c not in columns]
+        if reader.fieldnames == columns:
+            with open(path, "a", newline="") as f:
+                csv.DictWriter(f, fieldnames=columns).writerow(row)
+            return
+    tmp = path.with_suffix(".part")
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns, restval="")
+        w.writeheader()
+        w.writerows(old + [row])
+    os.replace(tmp, path)
+
+
 # --- the runner -----------------------------------------------------------------------------
 
 class Study:
@@ -380,21 +402,4 @@ class Study:
         return row
 
     def _append(self, row: dict) -> None:
-        """Append a row; a file written with other columns (an older version) is rewritten with the union."""
-        row = {k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()}
-        old, columns = [], list(SUMMARY_COLUMNS)
-        if self.summary.is_file():
-            with open(self.summary, newline="") as f:
-                reader = csv.DictReader(f)
-                old = list(reader)
-                columns += [c for c in (reader.fieldnames or []) if c not in columns]
-            if reader.fieldnames == columns:
-                with open(self.summary, "a", newline="") as f:
-                    csv.DictWriter(f, fieldnames=columns).writerow(row)
-                return
-        tmp = self.summary.with_suffix(".part")
-        with open(tmp, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=columns, restval="")
-            w.writeheader()
-            w.writerows(old + [row])
-        os.replace(tmp, self.summary)
+        append_row(self.summary, row, SUMMARY_COLUMNS)
