@@ -18,8 +18,8 @@
 #   make one-step    the report's "one loading step against the cell's mass" (yade-scripts/one_step.py,
 #                    results/one-step/): loading steps of the default sample rerun from their
 #                    committed states with cell_mass 0.01 to 10 (two) and 0.01, 1 (Table IV's), one of
-#                    the N = 1400 sample with 0.01 and 1 (about 1.5 h on one core); and the first of
-#                    those steps with time-step factors 0.025 to 0.2, and 0.0999998 to 0.1000002
+#                    the N = 1400 sample with 0.01 and 1 (about 1.5 h on one core); and the first two
+#                    of those steps with time-step factors 0.025 to 0.2, and 0.0999998 to 0.1000002
 #                    (changes of 1e-6 that show the step's chaos); values already run are skipped
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
@@ -77,6 +77,7 @@ one-step: $(YADE)
 	$(ONE_STEP) results/default/t2RR-n300/states/10-load-p0.1778.npz --to 0.2371373705661654 --set cell_mass=1,0.01
 	$(ONE_STEP) results/series-n1400/t2RR-s1/states/09-load-p0.1334.npz --to 0.1778279410038922 --set cell_mass=0.01,1
 	$(ONE_STEP) results/default/t2RR-n300/states/09-load-p0.1334.npz --to 0.1778279410038922 --set dt_safety=0.1,0.1000001,0.0999999,0.1000002,0.0999998,0.025,0.05,0.2
+	$(ONE_STEP) results/default/t2RR-n300/states/14-load-p0.5623.npz --to 0.7498942093324554 --set dt_safety=0.1,0.1000001,0.0999999,0.1000002,0.0999998,0.025,0.05,0.2
 
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table
