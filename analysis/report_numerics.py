@@ -101,6 +101,8 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
     phi_top = f"phi_{COMPARE_AT[-1]:g}"
     lines += ["Cost: disk-steps (steps x N) per sample, which do not depend on the build or on the machine's load; the wall "
               "time beside it does (samples run with the build of their stages' git revision, on a machine shared by 2-3 runs).", "",
+              "Settings: `ref` has every choice at the study's default (time-step factor c = dt_safety 0.1, I_a 0.05, kappa 1e5, "
+              "tolerances 1e-5 with kinetic 5e-8, N = 400, cell mass 1); each other setting changes one of them, as its name says. "
               "Each setting is compared with the most accurate one on the seeds both have run. A change of a setting changes "
               "the sample (the aggregation and every rearrangement are chaotic), so a difference of means over n seeds has the "
               "noise floor s sqrt(2 / n), s the sample-to-sample scatter pooled over the choice's settings; a deviation is "
@@ -112,6 +114,7 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
               "|---|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 3)]
     verdict = lambda d, f: "-" if not (math.isfinite(d) and math.isfinite(f)) else ("none" if d == 0 else  # noqa: E731
                                                                                       "resolved" if abs(d) > 2 * f else "within noise")
+    reading = []  # one line per setting compared: its cost against the best's and whether its deviations are resolved
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for choice, (settings, best) in CHOICES.items():
@@ -133,6 +136,10 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
             lines.append(f"| {choice} | {s} | {n} | {st['disk_steps'][0] / 1e9:.2f} | {st['wall_h'][0]:.2f} | "
                          + " | ".join(f"{d:+.4f}" for d in devs)
                          + f" | {dlam:+.4f} | {floor[0]:.4f}, {floor[1]:.4f} | {verdict(devs[-1], floor[0])}, {verdict(dlam, floor[1])} |")
+            if s != best:
+                reading.append(f"- {choice}: {s} costs {st['disk_steps'][0] / b['disk_steps'][0]:.2f} times {best}'s disk-steps "
+                               f"({n} seed{'s' if n > 1 else ''}); Phi(1) {devs[-1]:+.4f} ({verdict(devs[-1], floor[0])}, floor "
+                               f"{floor[0]:.4f}), lambda {dlam:+.4f} ({verdict(dlam, floor[1])}, floor {floor[1]:.4f})")
             if math.isfinite(devs[-1]):
                 xs.append(st["disk_steps"][0] / 1e9)
                 ys.append(abs(devs[-1]))
@@ -142,6 +149,9 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
             if math.isfinite(floor_best):
                 ax.axhline(floor_best, color=line.get_color(), ls=":", lw=1)
             drawn = True
+    lines += ["", "Reading: what each setting costs against the most accurate one, and whether it changes the consolidation "
+              "curve beyond the samples' scatter. The settings the study uses, and why: README, \"Error against run time: "
+              "the settings of the study\".", "", *reading]
     if not drawn:  # no setting has reached P* = 1 beside its reference yet
         plt.close(fig)
         return lines
