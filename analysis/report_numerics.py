@@ -39,8 +39,9 @@ CHOICES = {
     "cell mass (against the default)": (["cellmass0.01", "ref"], "ref"),
     "I_a with a light cell (Fig. 7)": (["cellmass0.01", "cellmass0.01-ia0.01"], "cellmass0.01-ia0.01"),
 }
-#: the pressures at which Phi is compared, and the range of the Eq. 9 fit (lambda)
-COMPARE_AT = (0.1, 1.0)
+#: the pressures at which Phi is compared (the first compression from the gel ends at 0.01), and the range of the Eq. 9
+#: fit (lambda)
+COMPARE_AT = (0.01, 0.1, 1.0)
 EQ9_RANGE = (0.0316, 0.3)
 
 
@@ -98,66 +99,78 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
                 ss, dof = ss + ((vals - vals.mean()) ** 2).sum(), dof + len(vals) - 1
         return math.sqrt(ss / dof) if dof else math.nan
 
-    phi_top = f"phi_{COMPARE_AT[-1]:g}"
+    def paired(setting: str, best: str, common, key: str, name: str) -> str:
+        """The mean difference seed by seed and its standard error, std of the differences / sqrt(n)."""
+        d = np.array([seeds[setting][c][key] - seeds[best][c][key] for c in sorted(common)])
+        return f"{name} {d.mean():+.4f} +- {d.std(ddof=1) / math.sqrt(len(d)):.4f}"
+
+    keys = [f"phi_{p:g}" for p in COMPARE_AT] + ["lam"]
+    names = [f"Phi({p:g})" for p in COMPARE_AT] + ["lambda"]
     lines += ["Cost: disk-steps (steps x N) per sample, which do not depend on the build or on the machine's load; the wall "
               "time beside it does (samples run with the build of their stages' git revision, on a machine shared by 2-3 runs).", "",
               "Settings: `ref` has every choice at the study's default (time-step factor c = dt_safety 0.1, I_a 0.05, kappa 1e5, "
               "tolerances 1e-5 with kinetic 5e-8, N = 400, cell mass 1); each other setting changes one of them, as its name says. "
               "Each setting is compared with the most accurate one on the seeds both have run. A change of a setting changes "
               "the sample (the aggregation and every rearrangement are chaotic), so a difference of means over n seeds has the "
-              "noise floor s sqrt(2 / n), s the sample-to-sample scatter pooled over the choice's settings; a deviation is "
-              "called resolved when it exceeds twice that floor. Tolerances and I_a change the trajectory less (the same "
-              "aggregate, the same steps until a stage ends earlier or the cap binds): for them the floor is an upper bound.", "",
+              "noise floor s sqrt(2 / n), s the sample-to-sample scatter of that quantity pooled over the choice's settings; "
+              "each deviation is followed by its size in floors, and called resolved beyond 2. Tolerances and I_a change the "
+              "trajectory less (the same aggregate, the same steps until a stage ends earlier or the cap binds): for them the "
+              "floor is an upper bound. Phi(0.01) is the first compression from the gel, where the cell and I_a act.", "",
               "| choice | setting | seeds | disk-steps per sample [1e9] | wall time per sample [h] | "
-              + " | ".join(f"Phi(P* = {p:g}) - best" for p in COMPARE_AT)
-              + " | lambda - best | noise floor s sqrt(2/n) of Phi(1), lambda | deviation of Phi(1), lambda |",
-              "|---|---|---|---|---|" + "---|" * (len(COMPARE_AT) + 3)]
-    verdict = lambda d, f: "-" if not (math.isfinite(d) and math.isfinite(f)) else ("none" if d == 0 else  # noqa: E731
-                                                                                      "resolved" if abs(d) > 2 * f else "within noise")
-    reading = []  # one line per setting compared: its cost against the best's and whether its deviations are resolved
+              + " | ".join(f"{name} - best (floors)" for name in names) + " | resolved (beyond 2 floors) |",
+              "|---|---|---|---|---|" + "---|" * (len(keys) + 1)]
+    reading = []  # one line per setting compared: its cost against the best's and which deviations are resolved
     fig, ax = plt.subplots(figsize=(6, 4.2))
     drawn = False
     for choice, (settings, best) in CHOICES.items():
         if best not in seeds:
-            lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(COMPARE_AT) + 6))
+            lines.append(f"| {choice} | missing (its most accurate setting {best} has not run) |" + " |" * (len(keys) + 4))
             continue
         xs, ys = [], []
-        spread = (pooled_std(settings, phi_top), pooled_std(settings, "lam"))
+        spread = [pooled_std(settings, k) for k in keys]
         for s in settings:
             common = set(seeds.get(s, {})) & set(seeds[best])  # compared seed by seed: the same seeds on both sides
             if not common:
-                lines.append(f"| {choice} | {s} | missing |" + " |" * (len(COMPARE_AT) + 5))
+                lines.append(f"| {choice} | {s} | missing |" + " |" * (len(keys) + 3))
                 continue
             st, b = stats_of(s, common), stats_of(best, common)
-            devs = [st[f"phi_{p:g}"][0] - b[f"phi_{p:g}"][0] for p in COMPARE_AT]
             n = st["wall_h"][2]
-            floor = [x * math.sqrt(2 / n) for x in spread]
-            dlam = st["lam"][0] - b["lam"][0]
+            devs = [st[k][0] - b[k][0] for k in keys]
+            floors = [x * math.sqrt(2 / n) for x in spread]
+            ratio = [d / f if math.isfinite(d) and f > 0 else math.nan for d, f in zip(devs, floors)]
+            resolved = [name for name, r in zip(names, ratio) if abs(r) > 2]
             lines.append(f"| {choice} | {s} | {n} | {st['disk_steps'][0] / 1e9:.2f} | {st['wall_h'][0]:.2f} | "
-                         + " | ".join(f"{d:+.4f}" for d in devs)
-                         + f" | {dlam:+.4f} | {floor[0]:.4f}, {floor[1]:.4f} | {verdict(devs[-1], floor[0])}, {verdict(dlam, floor[1])} |")
+                         + " | ".join(f"{d:+.4f} ({r:.1f})" for d, r in zip(devs, ratio))
+                         + f" | {', '.join(resolved) if resolved else ('-' if s == best else 'none')} |")
             if s != best:
                 reading.append(f"- {choice}: {s} costs {st['disk_steps'][0] / b['disk_steps'][0]:.2f} times {best}'s disk-steps "
-                               f"({n} seed{'s' if n > 1 else ''}); Phi(1) {devs[-1]:+.4f} ({verdict(devs[-1], floor[0])}, floor "
-                               f"{floor[0]:.4f}), lambda {dlam:+.4f} ({verdict(dlam, floor[1])}, floor {floor[1]:.4f})")
+                               f"({n} seed{'s' if n > 1 else ''}); "
+                               + (f"resolved: {', '.join(f'{name} {d:+.4f} ({r:.1f} floors)' for name, d, r in zip(names, devs, ratio) if abs(r) > 2)}"
+                                  if resolved else "nothing resolved")
+                               + f" (Phi(1) {devs[len(COMPARE_AT) - 1]:+.4f}, floor {floors[len(COMPARE_AT) - 1]:.4f})"
+                               + (f"; paired by seed: "
+                                  + ", ".join(paired(s, best, common, k, name) for k, name in zip(keys, names)) if n > 1 else ""))
+            devs = devs[:len(COMPARE_AT)]
             if math.isfinite(devs[-1]):
                 xs.append(st["disk_steps"][0] / 1e9)
                 ys.append(abs(devs[-1]))
         if xs:
             line, = ax.plot(xs, ys, "o-", label=choice)
-            floor_best = spread[0] * math.sqrt(2 / len(seeds[best]))  # the noise floor of a difference over the best's seeds
+            floor_best = spread[len(COMPARE_AT) - 1] * math.sqrt(2 / len(seeds[best]))  # the floor of a difference of Phi(1)
             if math.isfinite(floor_best):
                 ax.axhline(floor_best, color=line.get_color(), ls=":", lw=1)
             drawn = True
     lines += ["", "Reading: what each setting costs against the most accurate one, and whether it changes the consolidation "
-              "curve beyond the samples' scatter. The settings the study uses, and why: README, \"Error against run time: "
+              "curve beyond the samples' scatter; with the difference paired by seed, mean +- its standard error (std of the "
+              "differences / sqrt(n)): where a choice keeps the aggregate (the cell's mass and I_a act only once the cell "
+              "moves), the pairs are correlated and the paired error is the sharper test. The settings the study uses, and why: README, \"Error against run time: "
               "the settings of the study\".", "", *reading]
     if not drawn:  # no setting has reached P* = 1 beside its reference yet
         plt.close(fig)
         return lines
     rate = sum(v["disk_steps"] for v in samples.values()) / sum(v["wall_h"] for v in samples.values())  # disk-steps per hour
     ax.set_xlabel(f"cost per sample [1e9 disk-steps]  (1e9: {1e9 / rate:.2f} h at this study's mean rate)")
-    ax.set_ylabel("|Phi(P* = 1) - most accurate|  (dotted: noise floor s sqrt(2/n))")
+    ax.set_ylabel("|Phi(P* = 1) - most accurate|\n(dotted: noise floor s sqrt(2/n))")
     ax.set_yscale("symlog", linthresh=1e-4)
     ax.set_ylim(0, 2 * max(ax.get_ylim()[1], 1e-3))
     ax.legend(fontsize=7)

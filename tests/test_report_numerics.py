@@ -28,9 +28,13 @@ def test_a_deviation_is_resolved_only_beyond_twice_the_noise_floor_of_a_differen
     lines = numerics.error_vs_time(load_samples(tmp_path), tmp_path)
     rows = {l.split(" | ")[1]: l for l in lines if l.startswith("| time step c |")}
     floor = s * math.sqrt(2 / 3)
-    for setting, verdict in (("dt0.2", "resolved"), ("ref", "within noise"), ("dt0.05", "none")):
+    for setting, verdict in (("dt0.2", "resolved"), ("ref", "within noise"), ("dt0.05", "-")):
         cells = [c.strip() for c in rows[setting].strip("|").split("|")]
-        assert float(cells[6]) == np.round(shifts[setting], 4)  # Phi(P* = 1) - best
-        assert float(cells[8].split(",")[0]) == np.round(floor, 4)
-        assert cells[9].split(",")[0] == verdict
+        deviation, floors = cells[7].split()  # Phi(P* = 1) - best, and its size in floors
+        assert float(deviation) == np.round(shifts[setting], 4)
+        assert float(floors.strip("()")) == np.round(shifts[setting] / floor, 1)
+        assert ("Phi(1)" in cells[9]) == (verdict == "resolved")
+    # paired by seed the offsets cancel: the shift, with no error
+    assert "dt0.2 costs 1.00 times dt0.05's disk-steps (3 seeds); resolved: Phi(0.01) +0.0200 (12.2 floors)" in "\n".join(lines)
+    assert "Phi(1) +0.0200 +- 0.0000" in "\n".join(lines)
     assert (tmp_path / "error_vs_time.png").is_file()
