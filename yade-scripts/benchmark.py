@@ -243,8 +243,8 @@ def main(argv):
     if parts - set(PARTS):
         raise SystemExit(f"error: --only takes some of {','.join(PARTS)}, not {','.join(sorted(parts - set(PARTS)))}")
     res = dict(state=str(state.relative_to(ROOT) if state.is_absolute() and ROOT in state.parents else state), steps=a.steps, git=git_revision(),
-               plugin=plugin_build(), yade=yade_version(), yade_threads=int(O.numThreads), machine_cores=os.cpu_count(), date=time.strftime("%Y-%m-%d %H:%M"),
-               n=len(s["radius"]), load_average=os.getloadavg()[0])
+               plugin=plugin_build(), yade=yade_version(), yade_threads=int(O.numThreads), machine_cores=os.cpu_count(),
+               date=time.strftime("%Y-%m-%d %H:%M"), n=len(s["radius"]), load_average=os.getloadavg()[0])
     if "law" in parts:
         print("plugin law against Law2_ScGeom_FrictPhys_CundallStrack, N = 1400 ...", flush=True)
         res["law"] = alternate(s, "plugin", s, "builtin", a.steps)
@@ -298,8 +298,8 @@ def main(argv):
 
 def markdown(r: dict) -> str:
     """The figures of r as a table; parts not measured are left out."""
-    lines = [f"# Benchmark ({r['date']}, git {r['git']}, plugin built from {r.get('plugin', 'unrecorded')}, YADE {r['yade']}, {r['machine_cores']} cores, load average "
-             f"{r['load_average']:.2f} at the start: other processes share the cores)", "",
+    lines = [f"# Benchmark ({r['date']}, git {r['git']}, plugin built from {r.get('plugin', 'unrecorded')}, YADE {r['yade']}, "
+             f"{r['machine_cores']} cores, load average {r['load_average']:.2f} at the start: other processes share the cores)", "",
              f"State: {r['state']}; {r['steps']} steps per measurement, medians of 3 alternated rounds.", "",
              "| measure | value |", "|---|---|"]
     law = r.get("law")

@@ -54,7 +54,8 @@ ROOT = Path(__file__).resolve().parents[1]
 SUMMARY_COLUMNS = (
     "stage", "parent", "branch", "pressure", "p_star", "p_over_kn", "f0", "phi", "z", "z_contacts", "n_distant",
     "res_force", "res_moment", "res_stress", "res_kinetic", "f1", "equilibrated",
-    "steps", "sim_time", "wall_time_s", "check_wall_s", "max_rate_over_limit", "iter", "cell_l1", "cell_l2", "git", "plugin", "yade", "threads", "start",
+    "steps", "sim_time", "wall_time_s", "check_wall_s", "max_rate_over_limit", "iter", "cell_l1", "cell_l2",
+    "git", "plugin", "yade", "threads", "start",
 )
 
 
