@@ -12,7 +12,6 @@ K_R: the sample's own, and, for mu_R/a = 0.05 (Fig. 26), also 1e-2, 1e-3, 1e-4 K
 """
 from __future__ import annotations
 
-import json
 import sys
 import time
 import zlib
@@ -28,6 +27,7 @@ import forces  # noqa: E402
 import moduli  # noqa: E402
 import state as state_file  # noqa: E402
 import stiffness  # noqa: E402
+from samples import law_of  # noqa: E402
 
 FIG26_KR = {0.05: (1e-2, 1e-3, 1e-4)}
 
@@ -69,7 +69,7 @@ def row_for(s, summary_row: dict, law: dict, kr_over_kn_a2: float) -> dict:
 def update(folder) -> pd.DataFrame:
     """Compute the rows missing from <folder>/moduli.csv; return the table."""
     folder = Path(folder)
-    law = json.loads((folder / "parameters.json").read_text())["law"]
+    law = law_of(folder)
     summary = pd.read_csv(folder / "summary.csv")
     cache = folder / "moduli.csv"
     old = pd.read_csv(cache, dtype={"key": str}) if cache.is_file() else pd.DataFrame()

@@ -2,7 +2,6 @@
 (moduli_table.py).  Moduli in units of K_N (2D moduli and K_N are both forces per length)."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import matplotlib
@@ -18,6 +17,7 @@ import network  # noqa: E402
 import plotting  # noqa: E402
 import state as state_file  # noqa: E402
 import stiffness  # noqa: E402
+from samples import law_of  # noqa: E402
 
 
 def tables(df: pd.DataFrame) -> dict:
@@ -68,7 +68,7 @@ def figure_moduli(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
 
 def law_kr_of(df: pd.DataFrame, sample: str) -> float:
     folder = Path(df[df["sample"] == sample].folder.iloc[0])
-    law = json.loads((folder / "parameters.json").read_text())["law"]
+    law = law_of(folder)
     return law["kr_over_kn_a2"] if law["mur_over_a"] > 0 else 0.0
 
 
@@ -217,7 +217,7 @@ def pictures_increments(df: pd.DataFrame, out: Path) -> list[str]:
     """Fig. 24: the force increments of a pressure step at each sample's lowest pressure and, if there, P* = 0.178."""
     lines = []
     for sample, g in df[df.branch == "load"].groupby("sample"):
-        law = json.loads((Path(g.folder.iloc[0]) / "parameters.json").read_text())["law"]
+        law = law_of(g.folder.iloc[0])
         kn = law["kappa"]
         kr = law["kr_over_kn_a2"] * kn if law["mur_over_a"] > 0 else 0.0
         picks = [g.iloc[0]] + [r for _, r in g.iterrows() if abs(r.p_star / 0.1778 - 1) < 2e-3]

@@ -20,7 +20,7 @@ import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
-from samples import expected_stages  # noqa: E402
+from samples import expected_stages, parameters  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "yade-scripts"))
@@ -191,7 +191,7 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
     loading0, law0, prep0 = Loading(), ContactLaw(mur_over_a=0.005), Preparation(kind="type2")
     rows = []
     for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample") if len(df) else []:
-        params = json.loads((Path(g.folder.iloc[0]) / "parameters.json").read_text())
+        params = parameters(g.folder.iloc[0])
         if any(params["loading"].get(k) != getattr(loading0, k) for k in DEFAULT_NUMERICS) or params["law"]["kappa"] != law0.kappa \
                 or params["preparation"]["v0_over_vstar"] != prep0.v0_over_vstar or params["preparation"]["first_pressure"] != prep0.first_pressure:
             continue

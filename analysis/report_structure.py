@@ -5,7 +5,6 @@ A section without its states says so ("missing").
 """
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
@@ -23,14 +22,12 @@ import displacement  # noqa: E402
 import forces  # noqa: E402
 import plotting  # noqa: E402
 import state as state_file  # noqa: E402
+from samples import law_of  # noqa: E402
 
 #: the paper's Table IV step and Fig. 27's step, P* before and after
 TABLE_IV_STEP = (0.01 * 10 ** (10 / 8), 0.01 * 10 ** (11 / 8))
 FIG27_STEP = (0.01 * 10 ** (4 / 8), 0.01 * 10 ** (5 / 8))
 
-
-def law_of(folder) -> dict:
-    return json.loads((Path(folder) / "parameters.json").read_text())["law"]
 
 
 def state_path(r) -> Path:

@@ -19,12 +19,22 @@ def case_of(params: dict) -> dict:
                 program=params["loading"]["program"], v0_over_vstar=prep["v0_over_vstar"])
 
 
+def parameters(folder) -> dict:
+    """A sample's parameters.json: its description and its law, preparation and loading parameters."""
+    return json.loads((Path(folder) / "parameters.json").read_text())
+
+
+def law_of(folder) -> dict:
+    """The contact law's parameters of a sample (params.ContactLaw's fields)."""
+    return parameters(folder)["law"]
+
+
 def load_samples(root) -> pd.DataFrame:
     """Every stage row of every sample under root (results/<study>/<sample>/summary.csv)."""
     frames = []
     for summary in sorted(Path(root).glob("*/*/summary.csv")):
         folder = summary.parent
-        params = json.loads((folder / "parameters.json").read_text())
+        params = parameters(folder)
         df = pd.read_csv(summary)
         for k, v in case_of(params).items():
             df[k] = v

@@ -63,8 +63,9 @@ def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one
     assert "Rows of `yade-scripts/tables/error-vs-time.table` finished: 3 of 33; unfinished: ref-s22; not started: ref-s23," in text
     line = next(l for l in text.splitlines() if l.startswith("| time step c | ref |"))
     cells = [c.strip() for c in line.split("|")]
-    # disk-steps (1e6 steps x 400 disks), wall time, Phi(0.1), Phi(1) against dt0.05
-    assert cells[4] == "0.40" and cells[5] == "1.00" and cells[6] == "+0.0020" and cells[7] == "+0.0020"
+    # disk-steps (1e6 steps x 400 disks), wall time, Phi(0.01), Phi(0.1), Phi(1) against dt0.05 (each with its size in
+    # floors: none here, the two dt0.05 seeds being equal)
+    assert cells[4] == "0.40" and cells[5] == "1.00" and [c.split()[0] for c in cells[6:9]] == ["+0.0020"] * 3
     assert "| time step c | dt0.2 | missing |" in text
     assert "| kappa | missing (its most accurate setting kappa1e6 has not run) |" in text
     # steps against N: the three samples loaded to P* = 1.334 (their parameters.json: the default numerics), 1, 2, 2 M steps
