@@ -143,13 +143,13 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
                          + " | ".join(f"{d:+.4f} ({r:.1f})" for d, r in zip(devs, ratio))
                          + f" | {', '.join(resolved) if resolved else ('-' if s == best else 'none')} |")
             if s != best:
+                beyond = [f"{name} {d:+.4f} ({r:.1f} floors)" for name, d, r in zip(names, devs, ratio) if abs(r) > 2]
+                top = len(COMPARE_AT) - 1  # Phi(1)
+                pairs = ", ".join(paired(s, best, common, k, name) for k, name in zip(keys, names)) if n > 1 else ""
                 reading.append(f"- {choice}: {s} costs {st['disk_steps'][0] / b['disk_steps'][0]:.2f} times {best}'s disk-steps "
                                f"({n} seed{'s' if n > 1 else ''}); "
-                               + (f"resolved: {', '.join(f'{name} {d:+.4f} ({r:.1f} floors)' for name, d, r in zip(names, devs, ratio) if abs(r) > 2)}"
-                                  if resolved else "nothing resolved")
-                               + f" (Phi(1) {devs[len(COMPARE_AT) - 1]:+.4f}, floor {floors[len(COMPARE_AT) - 1]:.4f})"
-                               + (f"; paired by seed: "
-                                  + ", ".join(paired(s, best, common, k, name) for k, name in zip(keys, names)) if n > 1 else ""))
+                               + (f"resolved: {', '.join(beyond)}" if beyond else "nothing resolved")
+                               + f" (Phi(1) {devs[top]:+.4f}, floor {floors[top]:.4f})" + (f"; paired by seed: {pairs}" if pairs else ""))
             devs = devs[:len(COMPARE_AT)]
             if math.isfinite(devs[-1]):
                 xs.append(st["disk_steps"][0] / 1e9)
@@ -163,8 +163,8 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
     lines += ["", "Reading: what each setting costs against the most accurate one, and whether it changes the consolidation "
               "curve beyond the samples' scatter; with the difference paired by seed, mean +- its standard error (std of the "
               "differences / sqrt(n)): where a choice keeps the aggregate (the cell's mass and I_a act only once the cell "
-              "moves), the pairs are correlated and the paired error is the sharper test. The settings the study uses, and why: README, \"Error against run time: "
-              "the settings of the study\".", "", *reading]
+              "moves), the pairs are correlated and the paired error is the sharper test. The settings the study uses, and why: "
+              "README, \"Error against run time: the settings of the study\".", "", *reading]
     if not drawn:  # no setting has reached P* = 1 beside its reference yet
         plt.close(fig)
         return lines
@@ -302,7 +302,8 @@ def one_step(results: Path, out: Path) -> list[str]:
                             f"duration {same.duration.min():.0f}-{same.duration.max():.0f} T")
         for _, x in r.iterrows():
             lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {x.setting} | {x.value:.7g} | {x.phi_start:.4f} | {x.phi:.4f} | "
-                         f"{x.phi - x.phi_start:+.4f} | {f'{x.phi - default.iloc[0]:+.4f}' if len(default) else '-'} | {x.duration:.1f} | {x.lowest_stress_over_p:.2f}, {x.peak_stress_over_p:.2f} | "
+                         f"{x.phi - x.phi_start:+.4f} | {f'{x.phi - default.iloc[0]:+.4f}' if len(default) else '-'} | {x.duration:.1f} | "
+                         f"{x.lowest_stress_over_p:.2f}, {x.peak_stress_over_p:.2f} | "
                          f"{x.max_kinetic:.2g} | {x.max_rate_over_limit:.3f} | {x.equilibrated} | {x.wall_time_s:.0f} |")
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
         for k, (_, x) in enumerate(r.iterrows()):
