@@ -15,7 +15,7 @@
 #                    threads, side-by-side runs, LAMMPS if installed
 #                    (apt-get install lammps); needs the cohesionless state of the free-s1 sample
 #   make bench-moduli  the elastic-moduli solve against N, 1400 to 11200 (results/benchmark/moduli.md)
-#   make one-step    the report's "one loading step against the cell's mass" (yade-scripts/one_step.py,
+#   make one-step    the report's "one loading step against a numerical setting" (yade-scripts/one_step.py,
 #                    results/one-step/): loading steps of the default sample rerun from their
 #                    committed states with cell_mass 0.01 to 10 (two) and 0.01, 1 (Table IV's), one of
 #                    the N = 1400 sample with 0.01 and 1 (about 1.5 h on one core); and the first two
