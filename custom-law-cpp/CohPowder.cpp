@@ -80,22 +80,26 @@ void Ip2_CohPowderMat_CohPowderMat_CohPowderPhys::go(const shared_ptr<Material>&
 
 bool Law2_ScGeom_CohPowderPhys_Planar::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	const auto& geom = static_cast<const ScGeom&>(*ig);
-	auto&       phys = static_cast<CohPowderPhys&>(*ip);
-	const Real  h    = -geom.penetrationDepth;
-	const bool  contact = h < 0;
+	const State& s1 = *Body::byId(I->getId1(), scene)->state;
+	const State& s2 = *Body::byId(I->getId2(), scene)->state;
+	return apply(static_cast<const ScGeom&>(*ig), static_cast<CohPowderPhys&>(*ip), *I, s1.vel, s2.vel, s1.angVel[2], s2.angVel[2]);
+}
+
+bool Law2_ScGeom_CohPowderPhys_Planar::apply(
+        const ScGeom& geom, CohPowderPhys& phys, const Interaction& I, const Vector3r& v1, const Vector3r& v2, Real w1, Real w2)
+{
+	const Real h       = -geom.penetrationDepth;
+	const bool contact = h < 0;
 	if (!contact && !(h < phys.d0 && phys.f0 > 0)) return false; // out of range: erase (Ig2 keeps real interactions otherwise)
 
-	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
-	const State&     s1  = *Body::byId(id1, scene)->state;
-	const State&     s2  = *Body::byId(id2, scene)->state;
+	const Body::id_t id1 = I.getId1(), id2 = I.getId2();
 	const Vector3r&  n   = geom.normal;
 	const Vector3r   t(-n[1], n[0], 0); // e_z x n
 
 	Real hDot = 0;
 	if (contact && phys.cn > 0) {
-		Vector3r dv = s2.vel - s1.vel; // velocities at t - dt/2 (leapfrog)
-		if (scene->isPeriodic) dv += scene->cell->intrShiftVel(I->cellDist);
+		Vector3r dv = v2 - v1; // velocities at t - dt/2 (leapfrog)
+		if (scene->isPeriodic) dv += scene->cell->intrShiftVel(I.cellDist);
 		const Real u = n.dot(dv);
 		hDot         = phys.isContact ? cohpowder::gapRateAtStep(u, phys.gapRate) : u;
 		phys.gapRate = u;
@@ -106,7 +110,7 @@ bool Law2_ScGeom_CohPowderPhys_Planar::go(shared_ptr<IGeom>& ig, shared_ptr<IPhy
 	Real                    ftViscous = 0, rollingViscous = 0;
 	if (contact) {
 		const Real dut    = geom.shearIncrement().dot(t);
-		const Real dtheta = (s2.angVel[2] - s1.angVel[2]) * scene->dt;
+		const Real dtheta = (w2 - w1) * scene->dt;
 		tang              = cohpowder::tangentialForce(phys.ft, phys.ks, dut, phys.tangensOfFrictionAngle, fN.elastic);
 		if (phys.kr > 0) roll = cohpowder::rollingMoment(phys.rollingMoment, phys.kr, dtheta, phys.muR, fN.elastic);
 		ftViscous      = -phys.ct * dut / scene->dt;

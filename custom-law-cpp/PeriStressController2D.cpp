@@ -19,8 +19,7 @@ namespace {
 		const auto* nsi    = static_cast<const NormShearPhys*>(I.phys.get());
 		Vector3r    branch = (*scene.bodies)[I.getId1()]->state->pos - (*scene.bodies)[I.getId2()]->state->pos;
 		branch -= scene.cell->hSize * I.cellDist.cast<Real>();
-		const Vector3r f = nsi->normalForce + nsi->shearForce;
-		return Vector2r(f[0] * branch[0], f[1] * branch[1]);
+		return DiagonalStressCb::terms(nsi->normalForce + nsi->shearForce, branch);
 	}
 }
 
@@ -38,10 +37,8 @@ IntrCallback::FuncPtr DiagonalStressCb::stepInit()
 
 void DiagonalStressCb::go(IntrCallback* self_, Interaction* I)
 {
-	auto*          self = static_cast<DiagonalStressCb*>(self_);
-	const Vector2r v    = virialTerms(*self->scene, *I);
-	self->sxx += v[0];
-	self->syy += v[1];
+	auto* self = static_cast<DiagonalStressCb*>(self_);
+	self->add(virialTerms(*self->scene, *I));
 }
 
 bool DiagonalStressCb::stressNow(const Scene& current, Vector2r& stress) const

@@ -20,6 +20,13 @@ public:
 	OpenMPAccumulator<Real> sxx, syy; //!< sums of F_x b_x and F_y b_y over this step's real interactions [F L]
 	FuncPtr                 stepInit() override;
 	static void             go(IntrCallback*, Interaction*);
+	//! Shop::getStress's terms F_x b_x, F_y b_y of a force F on body 2 with branch b = x1 - x2 (periodic shift included)
+	static Vector2r terms(const Vector3r& f, const Vector3r& branch) { return Vector2r(f[0] * branch[0], f[1] * branch[1]); }
+	void            add(const Vector2r& t)
+	{
+		sxx += t[0];
+		syy += t[1];
+	}
 	//! The diagonal stress [F/L^2] of the current step of `current`, if the sums belong to it
 	bool     stressNow(const Scene& current, Vector2r& stress) const;
 	Vector2r pySums() const { return Vector2r(sxx.get(), syy.get()); }

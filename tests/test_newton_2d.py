@@ -3,7 +3,7 @@ velocities and spins, in a periodic cell that the controller shrinks (the homoth
 with frictional, rolling and adhesive contacts; and YADE's integrator for what the planar one does not handle."""
 import numpy as np
 from yade import O
-from yade.wrapper import ForceResetter, InsertionSortCollider, InteractionLoop, NewtonIntegrator, NewtonIntegrator2D
+from yade.wrapper import ForceResetter, InsertionSortCollider, InteractionLoop, InteractionLoop2D, NewtonIntegrator, NewtonIntegrator2D
 
 import compression
 import preparation
@@ -60,19 +60,23 @@ def test_what_the_planar_integrator_does_not_handle_goes_to_yades():
 
 
 def test_a_checkpoint_with_yades_engines_carries_on_the_same_under_the_plugins(tmp_path):
-    """Checkpoints of older revisions hold YADE's NewtonIntegrator and no DiagonalStressCb: scene.upgrade_engines swaps them in."""
+    """Checkpoints of older revisions hold YADE's InteractionLoop without DiagonalStressCb and its NewtonIntegrator:
+    scene.upgrade_engines swaps the plugin's in."""
     import scene
 
     compress(yade_newton=True, steps=10000)
+    O.engines = [scene.one_pass_loop(e, InteractionLoop) if isinstance(e, InteractionLoop) else e for e in O.engines]
     next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
     O.save(str(tmp_path / "old.yade.gz"))
     O.load(str(tmp_path / "old.yade.gz"))  # both from the checkpoint: a loaded scene re-sorts its interactions
     compression.advance(5000)
     under_yade = np.array([tuple(b.state.pos) for b in O.bodies]), O.cell.hSize[0, 0]
     O.load(str(tmp_path / "old.yade.gz"))
-    assert scene.upgrade_engines() == ["DiagonalStressCb added", "NewtonIntegrator replaced by NewtonIntegrator2D"]
+    assert scene.upgrade_engines() == ["DiagonalStressCb added", "InteractionLoop replaced by InteractionLoop2D",
+                                       "NewtonIntegrator replaced by NewtonIntegrator2D"]
     assert scene.upgrade_engines() == [] and isinstance(O.engines[-1], NewtonIntegrator2D)
     compression.advance(5000)
+    assert next(e for e in O.engines if isinstance(e, InteractionLoop2D)).onePassSteps == 5000
     assert np.array_equal(np.array([tuple(b.state.pos) for b in O.bodies]), under_yade[0]) and O.cell.hSize[0, 0] == under_yade[1]
     # the collider follows the new integrator (it keeps a reference to the one that tells it when to run)
     collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))

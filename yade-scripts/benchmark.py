@@ -8,9 +8,12 @@ re-detected, so tangential forces restart from zero: the cost per step is what i
 measured, not the trajectory) and stepped under the cell controller at the state's
 pressure, as in the study.  Measured, each case alternated with its reference
 three times (medians):
-  - the plugin law against YADE's Law2_ScGeom_FrictPhys_CundallStrack on the same packing;
-  - the plugin's engines (DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D) against YADE's
-    stock PeriTriaxController and NewtonIntegrator, at N and 4 N;
+  - the plugin law against YADE's Law2_ScGeom_FrictPhys_CundallStrack on the same packing, both under
+    YADE's InteractionLoop;
+  - the plugin's engines (InteractionLoop2D, DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D)
+    against YADE's stock InteractionLoop, PeriTriaxController and NewtonIntegrator, at N and 4 N;
+  - the plugin's one-pass interaction loop (InteractionLoop2D) against YADE's InteractionLoop, the other
+    engines the plugin's, at N and 4 N;
   - the plugin's cell controller (PeriStressController2D, its stress summed during the interaction
     loop by DiagonalStressCb) against YADE's PeriTriaxController (the same equations and trajectory,
     its own pass over the interactions) in the same scene;
@@ -46,6 +49,7 @@ from yade.wrapper import (  # noqa: E402
     Ig2_Sphere_Sphere_ScGeom,
     InsertionSortCollider,
     InteractionLoop,
+    InteractionLoop2D,
     Ip2_FrictMat_FrictMat_FrictPhys,
     Law2_ScGeom_FrictPhys_CundallStrack,
     NewtonIntegrator,
@@ -83,14 +87,15 @@ def tiled(s: dict, nx: int, ny: int) -> dict:
 
 def build(s: dict, law_kind: str) -> None:
     """The scene of state s with the plugin law ('plugin'), the plugin law under YADE's
-    PeriTriaxController ('plugin-yadecell'), the plugin law with YADE's stock engines in place of the
-    plugin's (PeriTriaxController and NewtonIntegrator: 'plugin-stock', the scene before the speed work)
-    or YADE's linear law ('builtin')."""
+    PeriTriaxController ('plugin-yadecell') or under YADE's InteractionLoop ('plugin-yadeloop'), the plugin
+    law with YADE's stock engines in place of the plugin's (InteractionLoop, PeriTriaxController and
+    NewtonIntegrator: 'plugin-stock', the scene before the speed work) or YADE's linear law under YADE's
+    InteractionLoop ('builtin')."""
     law = ContactLaw(**s["meta"]["law"])
     loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
     O.reset()
     scene.periodic_cell(*s["cell"])
-    if law_kind in ("plugin", "plugin-yadecell", "plugin-stock"):
+    if law_kind in ("plugin", "plugin-yadecell", "plugin-yadeloop", "plugin-stock"):
         mat = scene.material(law)
         O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
     else:
@@ -111,6 +116,8 @@ def build(s: dict, law_kind: str) -> None:
         next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
     if law_kind == "plugin-stock":  # and YADE's integrator (the same trajectory, tests/test_newton_2d.py)
         O.engines = [NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton") if isinstance(e, NewtonIntegrator2D) else e for e in O.engines]
+    if law_kind in ("plugin-yadeloop", "plugin-stock"):  # YADE's loop with the same functors (tests/test_interaction_loop_2d.py)
+        O.engines = [scene.one_pass_loop(e, InteractionLoop) if isinstance(e, InteractionLoop2D) else e for e in O.engines]
     compression.advance(50)  # contacts detected, collider warmed up
 
 
@@ -221,7 +228,7 @@ run {steps}
 
 
 #: the parts of the benchmark, in the order they run
-PARTS = ("law", "cell", "stock", "sizes", "threads", "engines", "check", "lammps")
+PARTS = ("law", "cell", "loop", "stock", "sizes", "threads", "engines", "check", "lammps")
 
 
 def main(argv):
@@ -246,21 +253,24 @@ def main(argv):
                plugin=plugin_build(), yade=yade_version(), yade_threads=int(O.numThreads), machine_cores=os.cpu_count(),
                date=time.strftime("%Y-%m-%d %H:%M"), n=len(s["radius"]), load_average=os.getloadavg()[0])
     if "law" in parts:
-        print("plugin law against Law2_ScGeom_FrictPhys_CundallStrack, N = 1400 ...", flush=True)
-        res["law"] = alternate(s, "plugin", s, "builtin", a.steps)
+        print("plugin law against Law2_ScGeom_FrictPhys_CundallStrack under InteractionLoop, N = 1400 ...", flush=True)
+        res["law"] = alternate(s, "plugin-yadeloop", s, "builtin", a.steps)
         res["law"]["cost_ratio"] = res["law"]["b_steps_s"] / res["law"]["a_steps_s"]
     if "cell" in parts:
         print("plugin cell controller against PeriTriaxController ...", flush=True)
         res["cell"] = alternate(s, "plugin", s, "plugin-yadecell", a.steps)
         res["cell"]["speedup"] = res["cell"]["a_steps_s"] / res["cell"]["b_steps_s"]
-    if "stock" in parts:
-        print("plugin engines against YADE's stock ones (PeriTriaxController, NewtonIntegrator) ...", flush=True)
-        res["stock"] = {}
+    for part, other, what in (("loop", "plugin-yadeloop", "InteractionLoop2D against InteractionLoop"),
+                              ("stock", "plugin-stock", "plugin engines against YADE's stock ones (InteractionLoop, PeriTriaxController, NewtonIntegrator)")):
+        if part not in parts:
+            continue
+        print(what, "...", flush=True)
+        res[part] = {}
         for nx, ny in ((1, 1), (2, 2)):
             t = tiled(s, nx, ny)
-            r = alternate(t, "plugin", t, "plugin-stock", max(300, a.steps // (nx * ny)))
+            r = alternate(t, "plugin", t, other, max(300, a.steps // (nx * ny)))
             r["speedup"] = r["a_steps_s"] / r["b_steps_s"]
-            res["stock"][len(t["radius"])] = r
+            res[part][len(t["radius"])] = r
     if "sizes" in parts:
         res["sizes"] = {}
         for nx, ny in ((1, 1), (2, 2), (4, 2)):
@@ -304,15 +314,18 @@ def markdown(r: dict) -> str:
              "| measure | value |", "|---|---|"]
     law = r.get("law")
     if law:
-        lines += [f"| plugin law, N = {r['n']} | {law['a_steps_s']:.0f} steps/s, {law['a_updates_s']:.3g} contact updates/s |",
-                  f"| Law2_ScGeom_FrictPhys_CundallStrack, same packing | {law['b_steps_s']:.0f} steps/s |",
+        lines += [f"| plugin law under YADE's InteractionLoop, N = {r['n']} | {law['a_steps_s']:.0f} steps/s, {law['a_updates_s']:.3g} contact updates/s |",
+                  f"| Law2_ScGeom_FrictPhys_CundallStrack, same packing, same loop | {law['b_steps_s']:.0f} steps/s |",
                   f"| cost of the plugin / built-in law (target <= 1.15) | {law['cost_ratio']:.3f} |"]
     if "cell" in r:
         lines.append(f"| cell controller: PeriStressController2D / PeriTriaxController, steps per second | {r['cell']['speedup']:.3f} "
                      f"({r['cell']['a_steps_s']:.0f} against {r['cell']['b_steps_s']:.0f}) |")
+    for n, v in r.get("loop", {}).items():
+        lines.append(f"| N = {n}: InteractionLoop2D / YADE's InteractionLoop (the other engines the plugin's), steps per second | "
+                     f"{v['speedup']:.3f} ({v['a_steps_s']:.0f} against {v['b_steps_s']:.0f}) |")
     for n, v in r.get("stock", {}).items():
-        lines.append(f"| N = {n}: the plugin's engines (DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D) / YADE's stock "
-                     f"ones, steps per second | {v['speedup']:.3f} ({v['a_steps_s']:.0f} against {v['b_steps_s']:.0f}) |")
+        lines.append(f"| N = {n}: the plugin's engines (InteractionLoop2D, DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D) / "
+                     f"YADE's stock ones, steps per second | {v['speedup']:.3f} ({v['a_steps_s']:.0f} against {v['b_steps_s']:.0f}) |")
     for n, v in r.get("sizes", {}).items():
         lines.append(f"| N = {n} | {v['steps_s']:.0f} steps/s, {v['contact_updates_s']:.3g} contact updates/s |")
     th, sb = r.get("threads"), r.get("side_by_side")
@@ -334,7 +347,8 @@ def markdown(r: dict) -> str:
         elif "error" in lm:
             lines.append(f"| LAMMPS | failed: {lm['error'][-200:]} |")
         else:
-            ours = f"; ours / LAMMPS = {law['a_steps_s'] / lm['steps_s']:.2f}" if law else ""
+            mine = r.get("stock", {}).get(r["n"], {}).get("a_steps_s") or r.get("sizes", {}).get(r["n"], {}).get("steps_s")
+            ours = f"; ours (the plugin's engines, {mine:.0f}) / LAMMPS = {mine / lm['steps_s']:.2f}" if mine else ""
             lines.append(f"| LAMMPS gran/hooke/history, same packing, dt, K_N | {lm['steps_s']:.0f} steps/s{ours} |")
     return "\n".join(lines) + "\n"
 

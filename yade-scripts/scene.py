@@ -20,6 +20,7 @@ from yade.wrapper import (
     Ig2_Sphere_Sphere_ScGeom,
     InsertionSortCollider,
     InteractionLoop,
+    InteractionLoop2D,
     Ip2_CohPowderMat_CohPowderMat_CohPowderPhys,
     Law2_ScGeom_CohPowderPhys_Planar,
     NewtonIntegrator,
@@ -60,8 +61,8 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
     return [
         ForceResetter(),
         InsertionSortCollider([bo1], verletDist=VERLET_DISTANCE),
-        InteractionLoop([ig2], [Ip2_CohPowderMat_CohPowderMat_CohPowderPhys()], [Law2_ScGeom_CohPowderPhys_Planar()],
-                        callbacks=[DiagonalStressCb()]),
+        InteractionLoop2D([ig2], [Ip2_CohPowderMat_CohPowderMat_CohPowderPhys()], [Law2_ScGeom_CohPowderPhys_Planar()],
+                          callbacks=[DiagonalStressCb()]),
         CohPowderGuard(label="guard", checkPeriod=check_period, maxKineticEnergy=max_kinetic_energy),
         *extra,
         NewtonIntegrator2D(damping=0.0, gravity=(0, 0, 0), label="newton"),
@@ -71,7 +72,8 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
 def upgrade_engines() -> list[str]:
     """Give a scene saved by an older revision (a checkpoint) the plugin's engines, which keep its trajectory
     (each tested): PeriStressController2D in place of YADE's PeriTriaxController (set alike: the same
-    equations), a DiagonalStressCb in the InteractionLoop (the cell's stress summed during the loop), and
+    equations), a DiagonalStressCb in the InteractionLoop (the cell's stress summed during the loop),
+    InteractionLoop2D in place of YADE's InteractionLoop (the same functors: one pass per interaction), and
     NewtonIntegrator2D in place of YADE's NewtonIntegrator (its state carried over; the collider's cue, the
     largest displacement, is the same).  Returns what was changed."""
     changed = []
@@ -88,6 +90,10 @@ def upgrade_engines() -> list[str]:
         changed.append("DiagonalStressCb added")
     engines = list(O.engines)
     for k, e in enumerate(engines):
+        if type(e) is InteractionLoop:
+            engines[k] = one_pass_loop(e)
+            O.engines = engines
+            changed.append("InteractionLoop replaced by InteractionLoop2D")
         if type(e) is NewtonIntegrator:
             engines[k] = NewtonIntegrator2D(damping=e.damping, gravity=e.gravity, label=e.label, dead=e.dead, prevVelGrad=e.prevVelGrad,
                                             maxVelocitySq=e.maxVelocitySq, warnNoForceReset=e.warnNoForceReset)
@@ -100,6 +106,12 @@ def upgrade_engines() -> list[str]:
         if isinstance(c, InsertionSortCollider):
             c.newton = None
     return changed
+
+
+def one_pass_loop(loop, kind=InteractionLoop2D):
+    """An interaction loop of the given kind with the functors and callbacks of `loop` (the same objects)."""
+    return kind(loop.geomDispatcher.functors, loop.physDispatcher.functors, loop.lawDispatcher.functors, callbacks=loop.callbacks,
+                label=loop.label, dead=loop.dead, ompThreads=loop.ompThreads)
 
 
 #: the collider's Verlet distance [a] (YADE's default, half the smallest radius of the
