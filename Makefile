@@ -14,6 +14,9 @@
 #                    law, the plugin's engines against YADE's stock ones, N = 1400 / 5600 / 11200,
 #                    threads, side-by-side runs, LAMMPS if installed
 #                    (apt-get install lammps); needs the cohesionless state of the free-s1 sample
+#   make bench-stages  four stages of the N = 1400 sample t2RR-s1 rerun from their parents' checkpoints
+#                    (on this machine only) with the plugin's engines and with YADE's loop and integrator:
+#                    the same stages bit for bit, and their wall and CPU times (results/benchmark/stages.md)
 #   make bench-moduli  the elastic-moduli solve against N, 1400 to 11200 (results/benchmark/moduli.md)
 #   make one-step    the report's "one loading step against a numerical setting" (yade-scripts/one_step.py,
 #                    results/one-step/): loading steps of the default sample rerun from their
@@ -40,7 +43,7 @@ STATES       := $(wildcard results/*/*/states/*.npz)
 ONE_STEPS    := $(wildcard results/one-step/*/*.csv)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report bench bench-moduli one-step clean-build
+.PHONY: deps yade which-yade run test study report bench bench-stages bench-moduli one-step clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -65,6 +68,11 @@ study: $(YADE)
 
 bench: $(YADE)
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/benchmark.py
+
+# stages of t2RR-s1 (line 6 of the table): the Table IV step, dense loading steps, an unloading step
+bench-stages: $(YADE)
+	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/stage_speed.py yade-scripts/tables/series-n1400.table 6 \
+	    --stages 11-load-p0.2371,16-load-p1,22-load-p5.623,40-unload-p0.1778
 
 # the moduli solve against N (plain Python, on a committed state): results/benchmark/moduli.md
 bench-moduli:

@@ -28,21 +28,26 @@ def contacts() -> np.ndarray:
     return np.array(sorted(rows))
 
 
-def compress(yade_loop: bool, steps: int = 20000):
-    """The cell-controller test's scene: a 120-disk fluid compressed to P* = 0.1 from rest, with rolling resistance."""
+def compress(yade_loop: bool, steps: int = 20000, yade_engines: bool = False):
+    """The cell-controller test's scene: a 120-disk fluid compressed to P* = 0.1 from rest, with rolling resistance;
+    with YADE's loop (same functors and callback), or with scene.yade_engines (YADE's loop and integrator)."""
     law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
     compression.set_pressure(0.1, loading)
     assert any(type(e) is InteractionLoop2D for e in O.engines)
     if yade_loop:
         use_yades_loop()
+    if yade_engines:
+        assert scene.yade_engines() == ["InteractionLoop2D replaced by InteractionLoop without DiagonalStressCb",
+                                        "NewtonIntegrator2D replaced by NewtonIntegrator"]
+        assert scene.yade_engines() == []
     loop = next(e for e in O.engines if isinstance(e, InteractionLoop))
     trace = []
     for _ in range(steps // 500):
         compression.advance(500)
         trace.append((O.cell.hSize[0, 0], O.cell.hSize[1, 1], O.cell.velGrad[0, 0], sum(1 for i in O.interactions if i.isReal)))
     states = [b.state for b in O.bodies]
-    assert getattr(loop, "onePassSteps", 0) == (0 if yade_loop else steps)  # ours took every step in one pass
+    assert getattr(loop, "onePassSteps", 0) == (0 if yade_loop or yade_engines else steps)  # ours took every step in one pass
     return dict(trace=np.array(trace), pos=np.array([tuple(s.pos) for s in states]), vel=np.array([tuple(s.vel) for s in states]),
                 spin=np.array([tuple(s.angVel) for s in states]), contacts=contacts())
 
@@ -54,6 +59,16 @@ def test_the_one_pass_loop_gives_yades_trajectory_and_contacts_bit_for_bit():
     assert ours["trace"][-1, 3] > 100 and ours["trace"][-1, 0] < 0.9 * ours["trace"][0, 0]  # compressed into contact
     c = ours["contacts"]
     assert np.abs(c[:, -4]).max() > 0 and np.abs(c[:, -3]).max() > 0  # tangential forces and rolling moments at work
+    for key in ours:
+        assert np.array_equal(ours[key], yades[key]), key
+
+
+def test_yades_loop_and_integrator_swapped_back_give_the_same_trajectory():
+    """scene.yade_engines, the benchmarks' reference (make bench, make bench-stages): YADE's loop without the stress
+    callback (the controller sums in a second pass) and YADE's integrator."""
+    ours = compress(yade_loop=False, steps=10000)
+    O.reset()
+    yades = compress(yade_loop=False, steps=10000, yade_engines=True)
     for key in ours:
         assert np.array_equal(ours[key], yades[key]), key
 

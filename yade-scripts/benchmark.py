@@ -52,7 +52,6 @@ from yade.wrapper import (  # noqa: E402
     InteractionLoop2D,
     Ip2_FrictMat_FrictMat_FrictPhys,
     Law2_ScGeom_FrictPhys_CundallStrack,
-    NewtonIntegrator,
     NewtonIntegrator2D,
 )
 
@@ -114,9 +113,9 @@ def build(s: dict, law_kind: str) -> None:
     if law_kind in ("plugin-yadecell", "plugin-stock"):  # YADE's controller, set as the plugin's, which sums its own stress
         O.engines = [compression.reference_controller(e) if e.label == "triax" else e for e in O.engines]
         next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
-    if law_kind == "plugin-stock":  # and YADE's integrator (the same trajectory, tests/test_newton_2d.py)
-        O.engines = [NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton") if isinstance(e, NewtonIntegrator2D) else e for e in O.engines]
-    if law_kind in ("plugin-yadeloop", "plugin-stock"):  # YADE's loop with the same functors (tests/test_interaction_loop_2d.py)
+    if law_kind == "plugin-stock":  # and YADE's loop and integrator (the same trajectory: tests/test_interaction_loop_2d.py, test_newton_2d.py)
+        scene.yade_engines()
+    if law_kind == "plugin-yadeloop":  # YADE's loop with the same functors and callback
         O.engines = [scene.one_pass_loop(e, InteractionLoop) if isinstance(e, InteractionLoop2D) else e for e in O.engines]
     compression.advance(50)  # contacts detected, collider warmed up
 

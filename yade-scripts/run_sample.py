@@ -17,8 +17,8 @@ from pathlib import Path
 # yade runs the script with exec: __file__ is yade's own, sys.argv[0] is this script
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 
-from study import ROOT, Study, StudyError  # noqa: E402
-from table import TableError, check_table, row_at  # noqa: E402
+from study import Study, StudyError, sample_folder  # noqa: E402
+from table import TableError, checked_row  # noqa: E402
 
 
 def arguments(argv):
@@ -39,11 +39,10 @@ def arguments(argv):
 def main(argv):
     a = arguments(argv)
     try:
-        check_table(a.table)
-        row = row_at(a.table, a.line)
+        row = checked_row(a.table, a.line)
     except TableError as e:
         sys.exit(f"error: {e}")
-    out = Path(a.out) if a.out else ROOT / "results" / Path(a.table).stem / row.description
+    out = Path(a.out) if a.out else sample_folder(a.table, row)
     try:
         Study(row, out).run(until=a.until)
     except StudyError as e:

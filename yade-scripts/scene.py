@@ -108,6 +108,29 @@ def upgrade_engines() -> list[str]:
     return changed
 
 
+def yade_engines() -> list[str]:
+    """The reverse of upgrade_engines for the loop and the integrator, for benchmarks and tests: YADE's
+    InteractionLoop (the same functors, without DiagonalStressCb: the cell's controller then sums its stress in
+    a second pass, as YADE's PeriTriaxController does) and YADE's NewtonIntegrator.  The same trajectory; the
+    controller stays the plugin's, which the stage functions of compression.py drive.  Returns what was changed."""
+    changed = []
+    engines = list(O.engines)
+    for k, e in enumerate(engines):
+        if isinstance(e, InteractionLoop) and (type(e) is not InteractionLoop or any(isinstance(c, DiagonalStressCb) for c in e.callbacks)):
+            engines[k] = one_pass_loop(e, InteractionLoop)
+            engines[k].callbacks = [c for c in e.callbacks if not isinstance(c, DiagonalStressCb)]
+            changed.append(f"{type(e).__name__} replaced by InteractionLoop without DiagonalStressCb")
+        if type(e) is NewtonIntegrator2D:
+            engines[k] = NewtonIntegrator(damping=e.damping, gravity=e.gravity, label=e.label, dead=e.dead, prevVelGrad=e.prevVelGrad,
+                                          maxVelocitySq=e.maxVelocitySq, warnNoForceReset=e.warnNoForceReset)
+            changed.append("NewtonIntegrator2D replaced by NewtonIntegrator")
+    O.engines = engines
+    for c in O.engines:  # as in upgrade_engines: the collider finds the new integrator at its next run
+        if isinstance(c, InsertionSortCollider):
+            c.newton = None
+    return changed
+
+
 def one_pass_loop(loop, kind=InteractionLoop2D):
     """An interaction loop of the given kind with the functors and callbacks of `loop` (the same objects)."""
     return kind(loop.geomDispatcher.functors, loop.physDispatcher.functors, loop.lawDispatcher.functors, callbacks=loop.callbacks,

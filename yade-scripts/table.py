@@ -116,6 +116,12 @@ def check_table(path) -> list[Row]:
     return [row for _, row in numbered]
 
 
+def checked_row(path, line: int) -> Row:
+    """The run on line `line`, once the whole table is checked (a bad row anywhere stops every job)."""
+    check_table(path)
+    return row_at(path, line)
+
+
 if __name__ == "__main__":
     import sys
 

@@ -1,0 +1,113 @@
+"""Wall time of real stages before and after the plugin's engines, side by side in one run (issue 6).  Run by yade:
+
+    yade -n -j1 -x yade-scripts/stage_speed.py TABLE LINE --stages NAME,NAME,... [--out FOLDER]   (make bench-stages)
+
+Each named stage of the study's row TABLE:LINE is rerun from its parent's checkpoint (which must be on this
+machine: results/<table>/<row>/checkpoints/) exactly as the study runs it (its stage function, equilibrium
+included), once with the scene's engines upgraded to the plugin's (scene.upgrade_engines: InteractionLoop2D,
+DiagonalStressCb, NewtonIntegrator2D) and once with YADE's InteractionLoop and NewtonIntegrator
+(scene.yade_engines; the cell controller is the plugin's in both, its stress then summed in a second pass),
+alternated.  Both must give the same stage, bit for bit: the same steps and the same solid fraction (checked).
+Recorded per run: steps, wall time and this process's CPU time (the CPU time is the steadier figure on a
+machine shared with other runs).  Nothing of the study is written: the stages' history files, if any, go to a
+scratch folder.  Writes FOLDER/stages.json and stages.md (default results/benchmark).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+
+from yade import O  # noqa: E402
+
+import compression  # noqa: E402
+import measure  # noqa: E402
+import scene  # noqa: E402
+from study import ROOT, git_revision, plugin_build, sample_folder, stages, yade_version  # noqa: E402
+from table import TableError, checked_row  # noqa: E402
+
+#: the two engine sets; a checkpoint of any revision first gets the plugin's (its cell controller among them)
+ENGINES = {"plugin": scene.upgrade_engines, "yade": lambda: (scene.upgrade_engines(), scene.yade_engines())}
+
+
+def rerun(checkpoint: Path, stage, engines: str) -> dict:
+    O.load(str(checkpoint))
+    ENGINES[engines]()
+    compression.reset_stage_records()
+    iter0, wall0, cpu0 = O.iter, time.perf_counter(), time.process_time()
+    stage.action()
+    return dict(steps=O.iter - iter0, wall_s=time.perf_counter() - wall0, cpu_s=time.process_time() - cpu0, phi=measure.solid_fraction(),
+                n=len(measure.disks()))
+
+
+def arguments(argv):
+    p = argparse.ArgumentParser(prog="stage_speed.py", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("table")
+    p.add_argument("line", type=int)
+    p.add_argument("--stages", required=True, help="comma-separated stage names of the row")
+    p.add_argument("--out", default=str(ROOT / "results" / "benchmark"))
+    return p.parse_args(argv)
+
+
+def main(argv):
+    a = arguments(argv)
+    try:
+        row = checked_row(a.table, a.line)
+    except TableError as e:
+        sys.exit(f"error: {e}")
+    folder = sample_folder(a.table, row)
+    scratch = Path(tempfile.mkdtemp(prefix="stage-speed-"))
+    (scratch / "states").mkdir()  # where a stage that records its contacts' history writes it
+    by_name = {s.name: s for s in stages(row, scratch)}
+    wanted = a.stages.split(",")
+    for name in wanted:  # everything checked before any simulation
+        if name not in by_name:
+            sys.exit(f"error: {row.description} has no stage {name} (its stages: {', '.join(by_name)})")
+        parent = by_name[name].parent
+        if parent is None or not (folder / "checkpoints" / f"{parent}.yade.gz").is_file():
+            sys.exit(f"error: stage {name} needs its parent's checkpoint {folder / 'checkpoints' / f'{parent}.yade.gz'} on this machine")
+    res = dict(table=a.table, line=a.line, sample=row.description, git=git_revision(), plugin=plugin_build(), yade=yade_version(),
+               threads=int(O.numThreads), date=time.strftime("%Y-%m-%d %H:%M"), load_average=os.getloadavg()[0], stages={})
+    for name in wanted:
+        stage = by_name[name]
+        checkpoint = folder / "checkpoints" / f"{stage.parent}.yade.gz"
+        runs = {}
+        for engines in ("plugin", "yade"):
+            print(f"{name}: {engines} engines ...", flush=True)
+            runs[engines] = rerun(checkpoint, stage, engines)
+            print(f"  {runs[engines]}", flush=True)
+        p, y = runs["plugin"], runs["yade"]
+        runs["same_stage"] = p["steps"] == y["steps"] and p["phi"] == y["phi"]
+        runs["wall_ratio"], runs["cpu_ratio"] = y["wall_s"] / p["wall_s"], y["cpu_s"] / p["cpu_s"]
+        res["stages"][name] = runs
+    out = Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "stages.json").write_text(json.dumps(res, indent=1) + "\n")
+    (out / "stages.md").write_text(markdown(res))
+    print(markdown(res))
+    if not all(r["same_stage"] for r in res["stages"].values()):
+        sys.exit("error: the two engine sets gave different stages (see stages.md)")
+
+
+def markdown(r: dict) -> str:
+    lines = [f"# Stages rerun on the plugin's engines and on YADE's ({r['date']}, git {r['git']}, plugin built from {r['plugin']}, "
+             f"YADE {r['yade']}, {r['threads']} thread, load average {r['load_average']:.2f} at the start: other runs share the cores)", "",
+             f"Sample {r['sample']} ({r['table']}:{r['line']}). Each stage rerun from its parent's checkpoint with the plugin's engines "
+             "(InteractionLoop2D, DiagonalStressCb, NewtonIntegrator2D) and with YADE's InteractionLoop and NewtonIntegrator "
+             "(the cell's stress in a second pass; the controller is the plugin's in both), one after the other.", "",
+             "| stage | N | steps | same stage, bit for bit | wall time, plugin / YADE's [s] | CPU time, plugin / YADE's [s] | "
+             "speed-up (wall) | speed-up (CPU) |", "|---|---|---|---|---|---|---|---|"]
+    for name, v in r["stages"].items():
+        p, y = v["plugin"], v["yade"]
+        lines.append(f"| {name} | {p['n']} | {p['steps']} | {'yes' if v['same_stage'] else 'NO'} | {p['wall_s']:.0f} / {y['wall_s']:.0f} | "
+                     f"{p['cpu_s']:.0f} / {y['cpu_s']:.0f} | {v['wall_ratio']:.2f} | {v['cpu_ratio']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+main(sys.argv[1:])
