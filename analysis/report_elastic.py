@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -31,9 +32,13 @@ def tables(df: pd.DataFrame) -> dict:
     return out
 
 
+#: marker and line of each modulus in the moduli figure
+MODULI_STYLE = {"B": "o-", "G": "s-", "B^V (Eq. 14)": "v:", "B^R (Eq. 16)": "^--"}
+
+
 def figure_moduli(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
     """B/K_N and G/K_N against pressure, with the Voigt and Reuss bulk estimates (Figs. 21-22)."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.6))
     drawn = False
     for sample, t in tabs.items():
         law_kr = law_kr_of(df, sample)
@@ -44,10 +49,10 @@ def figure_moduli(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
         ax = axes[0 if cohesive else 1]
         p = t.p_star if cohesive else t.p_over_kn
         load = t.branch != "unload"
-        line, = ax.loglog(p[load], t.bulk[load], "o-", ms=4, label=f"{sample} B")
-        ax.loglog(p[load], t.shear[load], "s-", ms=4, color=line.get_color(), mfc="none", label=f"{sample} G")
-        ax.loglog(p[load], t.b_voigt[load], "v:", ms=4, color=line.get_color(), lw=1, label=f"{sample} B^V (Eq. 14)")
-        ax.loglog(p[load], t.b_reuss[load], "^--", ms=4, color=line.get_color(), lw=1, label=f"{sample} B^R (Eq. 16)")
+        line, = ax.loglog(p[load], t.bulk[load], MODULI_STYLE["B"], ms=4, label=sample)
+        for key, column in (("G", "shear"), ("B^V (Eq. 14)", "b_voigt"), ("B^R (Eq. 16)", "b_reuss")):
+            ax.loglog(p[load], t[column][load], MODULI_STYLE[key], ms=4, color=line.get_color(), lw=1 if key != "G" else 1.5,
+                      mfc="none" if key == "G" else None)
         drawn = True
     if not drawn:
         plt.close(fig)
@@ -56,8 +61,12 @@ def figure_moduli(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
         ax.set_xlabel(xlabel)
         ax.set_ylabel("modulus / K_N")
         ax.set_title(title, fontsize=9)
-        if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=6)
+        if ax.get_legend_handles_labels()[0]:  # samples by colour, quantities by marker and line
+            samples = ax.legend(fontsize=6, title="sample", title_fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
+            ax.add_artist(samples)
+            keys = [Line2D([], [], color="k", marker=style[0], linestyle=style[1:], ms=4, mfc="none" if key == "G" else "k")
+                    for key, style in MODULI_STYLE.items()]
+            ax.legend(keys, list(MODULI_STYLE), fontsize=6, title="modulus", title_fontsize=7, loc="lower left", bbox_to_anchor=(1.01, 0))
         else:
             ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
     fig.tight_layout()

@@ -7,6 +7,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -72,20 +73,23 @@ def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
     """xi' against P* (Fig. 16) and xi against Phi (Eq. 12)."""
     if g.empty:
         return None
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 4.4))
     for sample, h in g.groupby("sample"):
         pos = h[h.p_star > 0]
-        line, = axes[0].semilogx(pos.p_star, pos.xi_prime, "o-", ms=4, label=f"{sample} xi'")
+        line, = axes[0].semilogx(pos.p_star, pos.xi_prime, "o-", ms=4, label=sample)
         ok = h.xi.notna()
-        axes[1].loglog(h.phi[ok], h.xi[ok], "s", ms=4, color=line.get_color(), label=f"{sample} xi (I(k) fit)")
-        axes[1].loglog(h.phi, h.xi_prime, "o", ms=4, mfc="none", color=line.get_color(), label=f"{sample} xi' (pores)")
+        axes[1].loglog(h.phi[ok], h.xi[ok], "s", ms=4, color=line.get_color())
+        axes[1].loglog(h.phi, h.xi_prime, "o", ms=4, mfc="none", color=line.get_color())
     axes[0].set_xlabel("P*")
     axes[0].set_ylabel("xi' (pores' mass-averaged radius of gyration) [a]")
     axes[1].set_xlabel("Phi")
     axes[1].set_ylabel("blob size [a]")
     axes[1].set_title("Eq. 12: xi ~ Phi^(-1/(2 - d_F))", fontsize=9)
-    for ax in axes:
-        ax.legend(fontsize=7)
+    # samples by colour (both panels), the two sizes by marker
+    axes[1].add_artist(axes[1].legend(*axes[0].get_legend_handles_labels(), fontsize=7, title="sample", title_fontsize=7,
+                                      loc="upper left", bbox_to_anchor=(1.01, 1)))
+    keys = [Line2D([], [], color="k", marker="s", linestyle="", ms=4), Line2D([], [], color="k", marker="o", mfc="none", linestyle="", ms=4)]
+    axes[1].legend(keys, ["xi (I(k) fit)", "xi' (pores)"], fontsize=7, loc="lower left", bbox_to_anchor=(1.01, 0))
     fig.tight_layout()
     path = out / "blob_size.png"
     plotting.save(fig, path)
