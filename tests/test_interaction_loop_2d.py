@@ -14,7 +14,7 @@ from params import ContactLaw, Loading, Preparation
 
 
 def use_yades_loop() -> None:
-    O.engines = [scene.one_pass_loop(e, InteractionLoop) if isinstance(e, InteractionLoop) else e for e in O.engines]
+    O.engines = [scene.loop_like(e, InteractionLoop) if isinstance(e, InteractionLoop) else e for e in O.engines]
     assert any(type(e) is InteractionLoop for e in O.engines)
 
 

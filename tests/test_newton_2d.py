@@ -65,7 +65,7 @@ def test_a_checkpoint_with_yades_engines_carries_on_the_same_under_the_plugins(t
     import scene
 
     compress(yade_newton=True, steps=10000)
-    O.engines = [scene.one_pass_loop(e, InteractionLoop) if isinstance(e, InteractionLoop) else e for e in O.engines]
+    O.engines = [scene.loop_like(e, InteractionLoop) if isinstance(e, InteractionLoop) else e for e in O.engines]
     next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks = []
     O.save(str(tmp_path / "old.yade.gz"))
     O.load(str(tmp_path / "old.yade.gz"))  # both from the checkpoint: a loaded scene re-sorts its interactions

@@ -116,7 +116,7 @@ def build(s: dict, law_kind: str) -> None:
     if law_kind == "plugin-stock":  # and YADE's loop and integrator (the same trajectory: tests/test_interaction_loop_2d.py, test_newton_2d.py)
         scene.yade_engines()
     if law_kind == "plugin-yadeloop":  # YADE's loop with the same functors and callback
-        O.engines = [scene.one_pass_loop(e, InteractionLoop) if isinstance(e, InteractionLoop2D) else e for e in O.engines]
+        O.engines = [scene.loop_like(e, InteractionLoop) if isinstance(e, InteractionLoop2D) else e for e in O.engines]
     compression.advance(50)  # contacts detected, collider warmed up
 
 

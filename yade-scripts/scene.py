@@ -91,7 +91,7 @@ def upgrade_engines() -> list[str]:
     engines = list(O.engines)
     for k, e in enumerate(engines):
         if type(e) is InteractionLoop:
-            engines[k] = one_pass_loop(e)
+            engines[k] = loop_like(e)
             O.engines = engines
             changed.append("InteractionLoop replaced by InteractionLoop2D")
         if type(e) is NewtonIntegrator:
@@ -117,7 +117,7 @@ def yade_engines() -> list[str]:
     engines = list(O.engines)
     for k, e in enumerate(engines):
         if isinstance(e, InteractionLoop) and (type(e) is not InteractionLoop or any(isinstance(c, DiagonalStressCb) for c in e.callbacks)):
-            engines[k] = one_pass_loop(e, InteractionLoop)
+            engines[k] = loop_like(e, InteractionLoop)
             engines[k].callbacks = [c for c in e.callbacks if not isinstance(c, DiagonalStressCb)]
             changed.append(f"{type(e).__name__} replaced by InteractionLoop without DiagonalStressCb")
         if type(e) is NewtonIntegrator2D:
@@ -131,8 +131,9 @@ def yade_engines() -> list[str]:
     return changed
 
 
-def one_pass_loop(loop, kind=InteractionLoop2D):
-    """An interaction loop of the given kind with the functors and callbacks of `loop` (the same objects)."""
+def loop_like(loop, kind=InteractionLoop2D):
+    """An interaction loop of the given kind (the plugin's one-pass loop, or YADE's) with the functors and
+    callbacks of `loop` (the same objects)."""
     return kind(loop.geomDispatcher.functors, loop.physDispatcher.functors, loop.lawDispatcher.functors, callbacks=loop.callbacks,
                 label=loop.label, dead=loop.dead, ompThreads=loop.ompThreads)
 
