@@ -18,7 +18,7 @@ from pathlib import Path
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 
 from study import Study, StudyError, sample_folder  # noqa: E402
-from table import TableError, checked_row  # noqa: E402
+from table import row_or_exit  # noqa: E402
 
 
 def arguments(argv):
@@ -38,10 +38,7 @@ def arguments(argv):
 
 def main(argv):
     a = arguments(argv)
-    try:
-        row = checked_row(a.table, a.line)
-    except TableError as e:
-        sys.exit(f"error: {e}")
+    row = row_or_exit(a.table, a.line)
     out = Path(a.out) if a.out else sample_folder(a.table, row)
     try:
         Study(row, out).run(until=a.until)

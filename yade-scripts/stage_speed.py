@@ -30,7 +30,7 @@ import compression  # noqa: E402
 import measure  # noqa: E402
 import scene  # noqa: E402
 from study import ROOT, git_revision, plugin_build, sample_folder, stages, yade_version  # noqa: E402
-from table import TableError, checked_row  # noqa: E402
+from table import row_or_exit  # noqa: E402
 
 #: the two engine sets; a checkpoint of any revision first gets the plugin's (its cell controller among them)
 ENGINES = {"plugin": scene.upgrade_engines, "yade": lambda: (scene.upgrade_engines(), scene.yade_engines())}
@@ -57,10 +57,7 @@ def arguments(argv):
 
 def main(argv):
     a = arguments(argv)
-    try:
-        row = checked_row(a.table, a.line)
-    except TableError as e:
-        sys.exit(f"error: {e}")
+    row = row_or_exit(a.table, a.line)
     folder = sample_folder(a.table, row)
     scratch = Path(tempfile.mkdtemp(prefix="stage-speed-"))
     (scratch / "states").mkdir()  # where a stage that records its contacts' history writes it

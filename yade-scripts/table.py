@@ -122,6 +122,14 @@ def checked_row(path, line: int) -> Row:
     return row_at(path, line)
 
 
+def row_or_exit(path, line: int) -> Row:
+    """checked_row for an entry script: a bad table ends the process with its error, before any simulation."""
+    try:
+        return checked_row(path, line)
+    except TableError as e:
+        raise SystemExit(f"error: {e}") from None
+
+
 if __name__ == "__main__":
     import sys
 
