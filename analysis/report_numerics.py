@@ -106,6 +106,7 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
 
     keys = [f"phi_{p:g}" for p in COMPARE_AT] + ["lam"]
     names = [f"Phi({p:g})" for p in COMPARE_AT] + ["lambda"]
+    top = len(COMPARE_AT) - 1  # the index of Phi(1), which the figure shows
     lines += ["Cost: disk-steps (steps x N) per sample, which do not depend on the build or on the machine's load; the wall "
               "time beside it does (samples run with the build of their stages' git revision, on a machine shared by 2-3 runs).", "",
               "Settings: `ref` has every choice at the study's default (time-step factor c = dt_safety 0.1, I_a 0.05, kappa 1e5, "
@@ -144,19 +145,17 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
                          + f" | {', '.join(resolved) if resolved else ('-' if s == best else 'none')} |")
             if s != best:
                 beyond = [f"{name} {d:+.4f} ({r:.1f} floors)" for name, d, r in zip(names, devs, ratio) if abs(r) > 2]
-                top = len(COMPARE_AT) - 1  # Phi(1)
                 pairs = ", ".join(paired(s, best, common, k, name) for k, name in zip(keys, names)) if n > 1 else ""
                 reading.append(f"- {choice}: {s} costs {st['disk_steps'][0] / b['disk_steps'][0]:.2f} times {best}'s disk-steps "
                                f"({n} seed{'s' if n > 1 else ''}); "
                                + (f"resolved: {', '.join(beyond)}" if beyond else "nothing resolved")
                                + f" (Phi(1) {devs[top]:+.4f}, floor {floors[top]:.4f})" + (f"; paired by seed: {pairs}" if pairs else ""))
-            devs = devs[:len(COMPARE_AT)]
-            if math.isfinite(devs[-1]):
+            if math.isfinite(devs[top]):
                 xs.append(st["disk_steps"][0] / 1e9)
-                ys.append(abs(devs[-1]))
+                ys.append(abs(devs[top]))
         if xs:
             line, = ax.plot(xs, ys, "o-", label=choice)
-            floor_best = spread[len(COMPARE_AT) - 1] * math.sqrt(2 / len(seeds[best]))  # the floor of a difference of Phi(1)
+            floor_best = spread[top] * math.sqrt(2 / len(seeds[best]))  # the floor of a difference of Phi(1)
             if math.isfinite(floor_best):
                 ax.axhline(floor_best, color=line.get_color(), ls=":", lw=1)
             drawn = True

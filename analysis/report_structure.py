@@ -29,7 +29,6 @@ TABLE_IV_STEP = (0.01 * 10 ** (10 / 8), 0.01 * 10 ** (11 / 8))
 FIG27_STEP = (0.01 * 10 ** (4 / 8), 0.01 * 10 ** (5 / 8))
 
 
-
 def state_path(r) -> Path:
     return Path(r.folder) / "states" / f"{r.stage}.npz"
 

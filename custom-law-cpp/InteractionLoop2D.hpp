@@ -3,8 +3,9 @@
 // Ig2_Sphere_Sphere_ScGeom (with ScGeom::precompute), the constants of
 // Ip2_CohPowderMat_CohPowderMat_CohPowderPhys, the law of
 // Law2_ScGeom_CohPowderPhys_Planar and the stress terms of DiagonalStressCb are
-// computed in one pass, on the two states fetched once, in YADE's floating-point
-// order: tests/test_interaction_loop_2d.py runs both loops on the same scenes, same bits.
+// computed in one pass, on a table of the disks copied once per step, in YADE's
+// floating-point order: tests/test_interaction_loop_2d.py runs both loops on the same
+// scenes, same bits.
 // Left out: ScGeom's rotation of the last step, which only ScGeom::rotate reads (the
 // planar law keeps its tangential force as a scalar along t and never rotates it).
 #pragma once
@@ -59,8 +60,8 @@ public:
 		":yref:`callbacks<InteractionLoop.callbacks>`). When its dispatchers hold exactly one :yref:`Ig2_Sphere_Sphere_ScGeom` "
 		"(with ``avoidGranularRatcheting``), one :yref:`Ip2_CohPowderMat_CohPowderMat_CohPowderPhys` and one "
 		":yref:`Law2_ScGeom_CohPowderPhys_Planar`, and its only callback (if any) is a :yref:`DiagonalStressCb`, each interaction "
-		"of two spheres is handled in one pass on the two bodies' states: the geometry, the constants (once), the law and the "
-		"stress terms, in YADE's floating-point order, with the same results to the bit (one thread). Left out: ScGeom's "
+		"of two spheres is handled in one pass: the geometry, the constants (once), the law and the stress terms, in YADE's "
+		"floating-point order, with the same results to the bit (one thread). Left out: ScGeom's "
 		"record of how the contact frame turned over the step (private; only ScGeom::rotate reads it, and the planar law, "
 		"which keeps its tangential force as a scalar along t, never calls it). Bodies are read from a table of their positions, "
 		"velocities, spins and radii copied once per step. Any other step is InteractionLoop's own.",

@@ -95,8 +95,7 @@ def upgrade_engines() -> list[str]:
             O.engines = engines
             changed.append("InteractionLoop replaced by InteractionLoop2D")
         if type(e) is NewtonIntegrator:
-            engines[k] = NewtonIntegrator2D(damping=e.damping, gravity=e.gravity, label=e.label, dead=e.dead, prevVelGrad=e.prevVelGrad,
-                                            maxVelocitySq=e.maxVelocitySq, warnNoForceReset=e.warnNoForceReset)
+            engines[k] = integrator_like(e, NewtonIntegrator2D)
             O.engines = engines
             changed.append("NewtonIntegrator replaced by NewtonIntegrator2D")
     # The collider keeps (and saves in checkpoints) a reference to the integrator whose largest displacement tells it
@@ -121,14 +120,20 @@ def yade_engines() -> list[str]:
             engines[k].callbacks = [c for c in e.callbacks if not isinstance(c, DiagonalStressCb)]
             changed.append(f"{type(e).__name__} replaced by InteractionLoop without DiagonalStressCb")
         if type(e) is NewtonIntegrator2D:
-            engines[k] = NewtonIntegrator(damping=e.damping, gravity=e.gravity, label=e.label, dead=e.dead, prevVelGrad=e.prevVelGrad,
-                                          maxVelocitySq=e.maxVelocitySq, warnNoForceReset=e.warnNoForceReset)
+            engines[k] = integrator_like(e, NewtonIntegrator)
             changed.append("NewtonIntegrator2D replaced by NewtonIntegrator")
     O.engines = engines
     for c in O.engines:  # as in upgrade_engines: the collider finds the new integrator at its next run
         if isinstance(c, InsertionSortCollider):
             c.newton = None
     return changed
+
+
+def integrator_like(e, kind):
+    """An integrator of the given kind (NewtonIntegrator2D or YADE's NewtonIntegrator) carrying on from e: its settings and
+    the state it keeps between steps (the previous velocity gradient, the largest velocity the collider reads)."""
+    return kind(damping=e.damping, gravity=e.gravity, label=e.label, dead=e.dead, prevVelGrad=e.prevVelGrad, maxVelocitySq=e.maxVelocitySq,
+                warnNoForceReset=e.warnNoForceReset)
 
 
 def loop_like(loop, kind=InteractionLoop2D):

@@ -29,7 +29,7 @@ from yade import O  # noqa: E402
 import compression  # noqa: E402
 import measure  # noqa: E402
 import scene  # noqa: E402
-from study import ROOT, git_revision, plugin_build, sample_folder, stages, yade_version  # noqa: E402
+from study import ROOT, Study, git_revision, plugin_build, sample_folder, stages, yade_version  # noqa: E402
 from table import row_or_exit  # noqa: E402
 
 #: the two engine sets; a checkpoint of any revision first gets the plugin's (its cell controller among them)
@@ -58,7 +58,7 @@ def arguments(argv):
 def main(argv):
     a = arguments(argv)
     row = row_or_exit(a.table, a.line)
-    folder = sample_folder(a.table, row)
+    sample = Study(row, sample_folder(a.table, row))  # where the sample's checkpoints are
     scratch = Path(tempfile.mkdtemp(prefix="stage-speed-"))
     (scratch / "states").mkdir()  # where a stage that records its contacts' history writes it
     by_name = {s.name: s for s in stages(row, scratch)}
@@ -67,13 +67,13 @@ def main(argv):
         if name not in by_name:
             sys.exit(f"error: {row.description} has no stage {name} (its stages: {', '.join(by_name)})")
         parent = by_name[name].parent
-        if parent is None or not (folder / "checkpoints" / f"{parent}.yade.gz").is_file():
-            sys.exit(f"error: stage {name} needs its parent's checkpoint {folder / 'checkpoints' / f'{parent}.yade.gz'} on this machine")
+        if parent is None or not sample.checkpoint(parent).is_file():
+            sys.exit(f"error: stage {name} needs its parent's checkpoint {sample.checkpoint(parent or '(none)')} on this machine")
     res = dict(table=a.table, line=a.line, sample=row.description, git=git_revision(), plugin=plugin_build(), yade=yade_version(),
                threads=int(O.numThreads), date=time.strftime("%Y-%m-%d %H:%M"), load_average=os.getloadavg()[0], stages={})
     for name in wanted:
         stage = by_name[name]
-        checkpoint = folder / "checkpoints" / f"{stage.parent}.yade.gz"
+        checkpoint = sample.checkpoint(stage.parent)
         runs = {}
         for engines in ("plugin", "yade"):
             print(f"{name}: {engines} engines ...", flush=True)

@@ -56,6 +56,7 @@ def sample_folder(table, row: Row) -> Path:
     """Where a table row's study lives: results/<table name>/<row description>/."""
     return ROOT / "results" / Path(table).stem / row.description
 
+
 SUMMARY_COLUMNS = (
     "stage", "parent", "branch", "pressure", "p_star", "p_over_kn", "f0", "phi", "z", "z_contacts", "n_distant",
     "res_force", "res_moment", "res_stress", "res_kinetic", "f1", "equilibrated",
