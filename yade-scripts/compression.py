@@ -27,6 +27,7 @@ from yade.wrapper import CohPowderLaw, PeriStressController2D, PeriTriaxControll
 
 import history
 import measure
+import pause
 import scene
 from equilibrium import Residuals, Tolerances
 from params import ContactLaw, Loading
@@ -161,13 +162,21 @@ def max_rate_over_limit() -> float:
     return strain_rate["max"] / strain_rate["limit"] if strain_rate["limit"] > 0 else math.nan
 
 
-def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True, hook=None):
+def run_checking(check, interval_steps: int, max_steps: int, what: str, progress=None, strict: bool = True, hook=None,
+                 pauses: pause.Pauses = pause.NONE, pause_steps: int = 0, state: dict | None = None):
     """Run in chunks of interval_steps until check() is true; then, or at max_steps when not strict, return.
 
     check() returns (done, result); result is returned.  Strict: NotEquilibrated at max_steps.
     hook: see advance.
+    pauses, pause_steps: pause (pause.py) at the first check at or after every pause_steps steps of the loop
+    (0: never); state: the caller's own state, a dict of plain values saved with each pause (the loop adds its
+    own, "what", "start" and "next_pause"), or the state resumed from the last one (see resumed).
     """
-    start = O.iter
+    state = {} if state is None else state
+    state.setdefault("what", what)
+    state.setdefault("start", O.iter)
+    state.setdefault("next_pause", pause_steps)
+    start = state["start"]
     while True:
         advance(interval_steps, hook)
         t = time.time()
@@ -185,6 +194,21 @@ def run_checking(check, interval_steps: int, max_steps: int, what: str, progress
             if strict:
                 raise NotEquilibrated(f"{what}: not reached after {O.iter - start} steps")
             return result
+        if pauses.active and pause_steps > 0 and O.iter - start >= state["next_pause"]:
+            while O.iter - start >= state["next_pause"]:
+                state["next_pause"] += pause_steps
+            pauses.pause(dict(state, check_time=check_time["s"], strain_rate=dict(strain_rate)))
+
+
+def resumed(pauses: pause.Pauses, what: str) -> dict | None:
+    """The state of the loop `what` saved by the pause the stage resumes from, with this module's stage records
+    (check_time, strain_rate) restored; None when the stage starts anew."""
+    state = pauses.resumed(what)
+    if state is None:
+        return None
+    check_time["s"] = state.pop("check_time")
+    strain_rate.update(state.pop("strain_rate"))
+    return state
 
 
 class Progress:
@@ -210,7 +234,7 @@ def quenchable(ratios: dict, strain_rate: float, rate_limit: float) -> bool:
 
 
 def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | None = None, strict: bool = True,
-                history_to=None, hook=None) -> Residuals:
+                history_to=None, hook=None, pauses: pause.Pauses = pause.NONE) -> Residuals:
     """Impose p and run until the four criteria of section II D 1 hold (checked every check_interval).
 
     Two phases: the paper's law (normal viscosity only) while the packing rearranges,
@@ -224,11 +248,16 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
     inertial times and written there at the end (history.ContactHistory, Fig. 28).
     hook: an object with `every` (steps) and a call, made every `every` steps (see advance;
     one_step.Trace records the stress); not with history_to.
+    pauses: pause every loading.pause_interval inertial times (pause.py), or resume from the last
+    pause; not with hook or history_to (what they record lives in memory).
     """
     if hook is not None and history_to is not None:
         raise ValueError("equilibrate: give hook or history_to, not both")
-    set_viscosity(0.0, 0.0)  # the paper's law while the packing rearranges
-    set_pressure(p, loading)
+    what = f"equilibrium at p = {p:.6g}"
+    state = resumed(pauses, what)
+    if state is None:
+        set_viscosity(0.0, 0.0)  # the paper's law while the packing rearranges
+        set_pressure(p, loading)
     tol = tolerances(loading)
     f0 = current_f0()
     t = inertial_time(f0, p)
@@ -236,8 +265,9 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
     interval = max(1, round(loading.check_interval * t / O.dt))
     max_steps = round((loading.max_stage_time if max_time is None else max_time) * t / O.dt)
     progress = Progress(label or f"p = {p:.4g}")
-    quench_step = O.iter + round(loading.quench_time * t / O.dt)
-    last = {"quenched": False}
+    if state is None:
+        state = {"quench_step": O.iter + round(loading.quench_time * t / O.dt), "quenched": False}
+    last = {}
 
     def check():
         measure.remove_drift()
@@ -248,19 +278,20 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         rate = max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1]))
         if rate >= strain_rate["max"]:
             strain_rate.update(max=rate, limit=rate_limit)
-        if not last["quenched"] and (quenchable(r.ratios(tol), rate, rate_limit) or O.iter >= quench_step):
+        if not state["quenched"] and (quenchable(r.ratios(tol), rate, rate_limit) or O.iter >= state["quench_step"]):
             set_viscosity(*loading.quench_damping(), loading.kr_viscous * O.materials[0].kn)
-            last["quenched"] = True
+            state["quenched"] = True
         return r.equilibrated(tol), r
 
     def report():
         ratios = last["r"].ratios(tol)
         progress("residual/tolerance: " + ", ".join(f"{k} {v:.2g}" for k, v in ratios.items())
-                 + (", quenched" if last["quenched"] else ""))
+                 + (", quenched" if state["quenched"] else ""))
 
     if history_to is not None:
         hook = history.ContactHistory(max(1, round(loading.history_interval * t / O.dt)))
-    result = run_checking(check, interval, max_steps, f"equilibrium at p = {p:.6g}", report, strict, hook)
+    pause_steps = round(loading.pause_interval * t / O.dt) if hook is None else 0
+    result = run_checking(check, interval, max_steps, what, report, strict, hook, pauses, pause_steps, state)
     if history_to is not None:
         hook.write(history_to)
     return result

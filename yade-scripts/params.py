@@ -269,6 +269,12 @@ class Loading:
                     0: none.
     history_interval time between two records of the contact list, in inertial times
                     (the paper's 0.16 T0).
+    pause_interval  time between two pauses of a stage, in inertial times (T0 for the
+                    aggregation); 0: none.  A pause saves the stage in the middle, so
+                    that a stage longer than a working session (N = 5600) resumes
+                    there; the run reloads what it saved and goes on, interrupted or
+                    not, on the same trajectory.  Numerics, not physics: the reload
+                    changes the last bits, as any other numerical choice (pause.py).
     p0_time         type 2: longest equilibration at P = 0, in T0.  The loose gel left
                     by aggregation is barely rigid: under pressure control at P = 0
                     it creeps (N = 200 with RR: Phi from 0.373 to 0.344 in 800 T0,
@@ -302,6 +308,7 @@ class Loading:
     p0_time: float = 100.0
     history_at: float | None = None
     history_interval: float = 0.16
+    pause_interval: float = 0.0
 
     def __post_init__(self) -> None:
         _check(self.program in PROGRAMS, f"program must be one of {', '.join(PROGRAMS)}, got {self.program!r}")
@@ -321,6 +328,7 @@ class Loading:
         _check(self.kr_viscous >= 0, f"kr_viscous must be >= 0, got {self.kr_viscous}")
         _check(isinstance(self.stop_free_spins, bool), f"stop_free_spins must be True or False, got {self.stop_free_spins!r}")
         _check(self.history_at is None or self.history_at >= 0, f"history_at must be >= 0, got {self.history_at}")
+        _check(self.pause_interval >= 0, f"pause_interval must be >= 0 (0: no pauses), got {self.pause_interval}")
         for name in ("history_interval", "tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time", "quench_time"):
             _check(getattr(self, name) > 0, f"{name} must be > 0, got {getattr(self, name)}")
 

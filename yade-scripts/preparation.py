@@ -18,6 +18,7 @@ from yade import O, Vector3
 import compression
 import fluid
 import measure
+import pause
 import scene
 from params import ContactLaw, Loading, Preparation
 
@@ -58,19 +59,21 @@ def maxwellian(v0: float, rng: np.random.Generator) -> None:
         b.state.vel = Vector3(float(vx), float(vy), 0)
 
 
-def aggregate(loading: Loading, label: str = "aggregation") -> int:
-    """Run in the fixed cell until one cluster remains; returns the steps taken."""
-    compression.fix_cell()
-    compression.set_viscosity(0.0, 0.0)  # the paper's law: normal viscosity only
+def aggregate(loading: Loading, label: str = "aggregation", pauses: pause.Pauses = pause.NONE) -> None:
+    """Run in the fixed cell until one cluster remains; pauses: see compression.equilibrate."""
+    what = "aggregation into a single cluster"
+    state = compression.resumed(pauses, what)
+    if state is None:
+        compression.fix_cell()
+        compression.set_viscosity(0.0, 0.0)  # the paper's law: normal viscosity only
     interval = max(1, round(loading.check_interval / O.dt))
     progress = compression.Progress(label)
-    start = O.iter
     counts = {}
 
     def one_cluster():
         counts["n"] = measure.cluster_count()
         return counts["n"] == 1, counts["n"]
 
-    compression.run_checking(one_cluster, interval, round(loading.aggregation_time / O.dt),
-                             "aggregation into a single cluster", lambda: progress(f"{counts['n']} clusters"))
-    return O.iter - start
+    compression.run_checking(one_cluster, interval, round(loading.aggregation_time / O.dt), what,
+                             lambda: progress(f"{counts['n']} clusters"), pauses=pauses,
+                             pause_steps=round(loading.pause_interval / O.dt), state=state)

@@ -28,6 +28,7 @@ from yade import O  # noqa: E402
 
 import compression  # noqa: E402
 import measure  # noqa: E402
+import pause  # noqa: E402
 import scene  # noqa: E402
 from study import ROOT, Study, git_revision, plugin_build, sample_folder, stages, yade_version  # noqa: E402
 from table import row_or_exit  # noqa: E402
@@ -41,7 +42,7 @@ def rerun(checkpoint: Path, stage, engines: str) -> dict:
     ENGINES[engines]()
     compression.reset_stage_records()
     iter0, wall0, cpu0 = O.iter, time.perf_counter(), time.process_time()
-    stage.action()
+    stage.action(pause.NONE)
     return dict(steps=O.iter - iter0, wall_s=time.perf_counter() - wall0, cpu_s=time.process_time() - cpu0, phi=measure.solid_fraction(),
                 n=len(measure.disks()))
 

@@ -11,10 +11,13 @@ equilibrated state (section II D 1), which is saved three ways, in this order:
 The folder also holds parameters.json (the row's parameters), stages.json (the
 planned stages, so that a report can tell missing ones) and, after a stage that
 failed (diverged, or not equilibrated within its time), failure.json with the
-message (removed once that stage succeeds).
+message (removed once that stage succeeds), and, while a stage with pauses
+(Loading.pause_interval > 0, pause.py) runs, its last pause,
+checkpoints/<stage>.pause.yade.gz (removed when the stage ends).
 A stage is done when its summary row exists.  Every stage, resumed or not, starts
 by loading its parent's checkpoint, so an interrupted and resumed study takes the
-same steps as an uninterrupted one (bitwise on one thread).  Where the checkpoint
+same steps as an uninterrupted one (bitwise on one thread); a stage that paused
+resumes from its pause instead, on the same trajectory.  Where the checkpoint
 is missing (another machine: checkpoints are not committed) or unreadable (a build
 whose plugin classes differ), the parent's state file is rebuilt into a scene
 instead (restore.py): the same equilibrium, not the same bits, so the stage then
@@ -43,6 +46,7 @@ from yade import O
 import compression
 import export
 import measure
+import pause
 import preparation
 import restore
 import scene
@@ -72,7 +76,7 @@ class Stage:
     name: str
     parent: str | None
     branch: str  # prep, load, unload, tamp, reload
-    action: Callable[[], object]  # returns the final Residuals, or None when the stage has no equilibrium
+    action: Callable[[pause.Pauses], object]  # returns the final Residuals, or None when the stage has no equilibrium
 
 
 class StudyError(RuntimeError):
@@ -91,7 +95,7 @@ def stages(row: Row, folder: Path = Path(".")) -> list[Stage]:
     law, prep, loading = row.law, row.prep, row.loading
     unit = 1.0 if law.cohesive else law.kappa  # reduced pressure per unit of the displayed one
     ladder = pressure_ladder(prep.first_pressure, loading.highest_pressure(prep), loading.p_factor)
-    eq = lambda p_display, label: (lambda: compression.equilibrate(p_display * unit, loading, label))  # noqa: E731
+    eq = lambda p_display, label: (lambda pauses: compression.equilibrate(p_display * unit, loading, label, pauses=pauses))  # noqa: E731
     history_path = lambda name: folder / "states" / f"{name}.history.npz"  # noqa: E731
     out: list[Stage] = []
 
@@ -100,17 +104,20 @@ def stages(row: Row, folder: Path = Path(".")) -> list[Stage]:
 
     first = _name(0, "load", ladder[0])
     if prep.kind == "type2":
-        def build_and_aggregate():
-            rng = preparation.fluid_scene(law, prep, loading)
-            preparation.maxwellian(prep.v0_over_vstar * law.velocity_scale(), rng)
-            preparation.aggregate(loading)
+        def build_and_aggregate(pauses):
+            if not pauses.resuming:
+                rng = preparation.fluid_scene(law, prep, loading)
+                preparation.maxwellian(prep.v0_over_vstar * law.velocity_scale(), rng)
+            preparation.aggregate(loading, pauses=pauses)
         add("prep-aggregated", "prep", build_and_aggregate)
-        add("prep-p0", "prep", lambda: compression.equilibrate(0.0, loading, "P = 0", max_time=loading.p0_time, strict=False))
+        add("prep-p0", "prep",
+            lambda pauses: compression.equilibrate(0.0, loading, "P = 0", max_time=loading.p0_time, strict=False, pauses=pauses))
         add(first, "load", eq(ladder[0], first))
     else:
-        def build_and_compress():
-            preparation.fluid_scene(law, prep, loading)
-            return eq(ladder[0], first)()
+        def build_and_compress(pauses):
+            if not pauses.resuming:
+                preparation.fluid_scene(law, prep, loading)
+            return eq(ladder[0], first)(pauses)
         add(first, "load", build_and_compress)
     if loading.program == "preparation":
         return out
@@ -118,7 +125,7 @@ def stages(row: Row, folder: Path = Path(".")) -> list[Stage]:
     for k, p in enumerate(ladder[1:], start=1):
         name = _name(k, "load", p)
         if p_history and abs(p / p_history - 1) < 1e-3:
-            add(name, "load", (lambda p=p, name=name: compression.equilibrate(p * unit, loading, name, history_to=history_path(name))))
+            add(name, "load", (lambda pauses, p=p, name=name: compression.equilibrate(p * unit, loading, name, history_to=history_path(name))))
         else:
             add(name, "load", eq(p, name))
     top = len(ladder) - 1
@@ -130,15 +137,17 @@ def stages(row: Row, folder: Path = Path(".")) -> list[Stage]:
     elif loading.program == "moist_tamping":
         p_top = ladder[-1]
 
-        def adhesion_off():
-            set_adhesion(0.0)
-            return compression.equilibrate(p_top, loading, "F0 = 0")
+        def adhesion_off(pauses):
+            if not pauses.resuming:
+                set_adhesion(0.0)
+            return compression.equilibrate(p_top, loading, "F0 = 0", pauses=pauses)
         add(f"{top + 1:02d}-tamp-f0off", "tamp", adhesion_off)
         # from here P / K_N: the same ratio steps down to tamped_pressure
         rungs = [q / law.kappa for q in pressure_ladder(loading.tamped_pressure * law.kappa, p_top, loading.p_factor)]
         down = [q for q in reversed(rungs) if q < p_top / law.kappa * (1 - 1e-3)]
         for k, q in enumerate(down, start=top + 2):
-            add(_name(k, "tamp", q), "tamp", (lambda q=q, k=k: compression.equilibrate(q * law.kappa, loading, _name(k, "tamp", q))))
+            add(_name(k, "tamp", q), "tamp",
+                (lambda pauses, q=q, k=k: compression.equilibrate(q * law.kappa, loading, _name(k, "tamp", q), pauses=pauses)))
     elif loading.program == "reload":
         for j, p_c in enumerate(loading.unload_from):
             i_c = min(range(len(ladder)), key=lambda i: abs(ladder[i] / p_c - 1))
@@ -292,6 +301,9 @@ class Study:
     def checkpoint(self, name: str) -> Path:
         return self.out / "checkpoints" / f"{name}.yade.gz"
 
+    def pause_file(self, name: str) -> Path:
+        return self.out / "checkpoints" / f"{name}.pause.yade.gz"
+
     def state_file(self, name: str) -> Path:
         return self.out / "states" / f"{name}.npz"
 
@@ -321,8 +333,11 @@ class Study:
         plan = [dict(stage=s.name, parent=s.parent, branch=s.branch) for s in self.stages]
         (self.out / "stages.json").write_text(json.dumps(plan, indent=1) + "\n")
 
-    def run(self, until: str | None = None) -> None:
-        """Run every stage not yet done (up to and including `until`)."""
+    def run(self, until: str | None = None, deadline: float = math.inf) -> None:
+        """Run every stage not yet done (up to and including `until`).
+
+        deadline (time.time()): pause.Paused at the first pause or stage end after it (a run makes one
+        pause or stage at least)."""
         self._claim_folder()
         done = self.done()
         for stage in self.stages:
@@ -332,7 +347,7 @@ class Study:
                 raise StudyError(f"stage {stage.name}: the state of its parent stage {stage.parent} is missing "
                                  f"(neither {self.checkpoint(stage.parent)} nor {self.state_file(stage.parent)})")
             try:
-                self._run_stage(stage)
+                self._run_stage(stage, deadline)
             except StudyError as e:
                 (self.out / "failure.json").write_text(json.dumps(dict(stage=stage.name, message=str(e), git=git_revision(),
                                                                       date=time.strftime("%Y-%m-%d %H:%M")), indent=1) + "\n")
@@ -340,6 +355,8 @@ class Study:
             (self.out / "failure.json").unlink(missing_ok=True)
             if stage.name == until:
                 break
+            if time.time() >= deadline and stage is not self.stages[-1]:
+                raise pause.Paused(f"stopped after stage {stage.name}: its wall-time budget is spent; rerun to go on")
         self.log(f"{self.row.description}: all {len(self.stages)} stages done" if len(self.done()) == len(self.stages)
                  else f"{self.row.description}: stopped after {until}")
 
@@ -369,18 +386,30 @@ class Study:
                  f"{counts['new']} new, {counts['gone']} contacts gone)")
         return "state file"
 
-    def _run_stage(self, stage: Stage) -> None:
+    def _run_stage(self, stage: Stage, deadline: float = math.inf) -> None:
         self.log(f"{self.row.description}: stage {stage.name} (from {stage.parent or 'the initial fluid'})")
-        start = self._start_from(stage)
-        iter0, time0, wall0 = O.iter, O.time, time.time()
+        pause_file = self.pause_file(stage.name)
+        if pause_file.is_file():
+            record = pause.load(pause_file)
+            start, iter0, time0, wall_before = (record["study"][k] for k in ("start", "iter0", "time0", "wall_s"))
+            resume = record["loop"]
+            self.log(f"  resumed from its pause at iteration {O.iter} ({O.iter - iter0} steps, {wall_before:.0f} s in)")
+        else:
+            start, resume = self._start_from(stage), None
+            iter0, time0, wall_before = O.iter, O.time, 0.0
+        wall0 = time.time()
         compression.reset_stage_records()
+        study_state = lambda: dict(start=start, iter0=iter0, time0=time0, wall_s=wall_before + time.time() - wall0)  # noqa: E731
+        pauses = pause.Pauses(pause_file if self.row.loading.pause_interval > 0 else None, resume, deadline, study_state)
         try:
-            res = stage.action()
+            res = stage.action(pauses)
         except compression.NotEquilibrated as e:
-            raise StudyError(f"stage {stage.name}: {e}; the last saved state is {stage.parent}") from None
+            raise StudyError(f"stage {stage.name}: {e}; the last saved state is {self._last_saved(stage)}") from None
+        except pause.Paused as e:
+            raise pause.Paused(f"stage {stage.name} {e}; rerun to resume it") from None
         except RuntimeError as e:
-            raise StudyError(f"stage {stage.name} stopped: {e}; the last saved state is {stage.parent}") from None
-        wall = time.time() - wall0
+            raise StudyError(f"stage {stage.name} stopped: {e}; the last saved state is {self._last_saved(stage)}") from None
+        wall = wall_before + time.time() - wall0
         row = self._summary_row(stage, res, O.iter - iter0, O.time - time0, wall)
         row["start"] = start
         tmp = self.checkpoint(stage.name).with_suffix(".part.gz")
@@ -388,7 +417,12 @@ class Study:
         os.replace(tmp, self.checkpoint(stage.name))
         export.write(self.state_file(stage.name), meta=dict(parameters(self.row), stage=row))
         self._append(row)
-        self.log(f"  done in {wall:.0f} s, {row['steps']} steps: Phi = {row['phi']:.4f}, z = {row['z']:.3f}")
+        pause.remove(pause_file)
+        self.log(f"  done in {wall:.0f} s, {row['steps']} steps: Phi = {row['phi']:.4f}, z = {row['z']:.3f}"
+                 + (f", {pauses.count} pauses" if pauses.count else ""))
+
+    def _last_saved(self, stage: Stage) -> str:
+        return f"the pause of {stage.name}" if self.pause_file(stage.name).is_file() else str(stage.parent)
 
     def _summary_row(self, stage, res, steps, sim_time, wall) -> dict:
         c = compression.the_controller()

@@ -1,0 +1,114 @@
+"""Pauses inside a stage (pause.py): a run stopped at a pause and resumed follows the trajectory of one that went on."""
+import subprocess
+
+import pytest
+from yade import O
+
+import pause
+from conftest import ROOT, YADE_EXECUTABLE
+from params import ContactLaw, Loading, ParameterError, Preparation
+from study import Study
+from table import Row
+from test_study import arrays, assert_same_states
+
+#: the tiny type 1 study of test_study with a pause every 3 inertial times (T = T0): its first stage, compressed
+#: from the fluid, takes some 40 T0
+PAUSED = Loading(p_max=0.0134, pause_interval=3.0)
+
+
+def paused_row(kind="type1", n=40, loading=PAUSED):
+    return Row(ContactLaw(mur_over_a=0.005), Preparation(kind=kind, n=n, seed=3), loading, "tiny")
+
+
+@pytest.fixture(scope="module")
+def went_on(tmp_path_factory):
+    """The study run in one go, pausing (and reloading) as it goes."""
+    out = tmp_path_factory.mktemp("went-on")
+    log = []
+    study = Study(paused_row(), out, log=log.append)
+    study.run()
+    O.reset()
+    return out, [s.name for s in study.stages], log
+
+
+def test_a_stage_pauses_and_leaves_no_pause_behind(went_on):
+    out, names, log = went_on
+    counts = [int(line.split(", ")[-1].split()[0]) for line in log if line.endswith(" pauses")]
+    assert len(counts) == len(names) and all(c >= 2 for c in counts), log
+    assert not list((out / "checkpoints").glob("*.pause.*"))
+    O.load(str(out / "checkpoints" / f"{names[-1]}.yade.gz"))
+    assert O.tags[pause.TAG] == ""  # a stage's own checkpoint carries no pause record
+
+
+def test_a_run_stopped_at_each_pause_resumes_on_the_same_trajectory(went_on, tmp_path):
+    """Stopped at every pause (the wall-time budget spent at once) and rerun until done: the same bits,
+    the same steps, simulated times and records in the summary, and the same pauses."""
+    out, names, _ = went_on
+    log, stops = [], 0
+    while True:
+        try:
+            Study(paused_row(), tmp_path, log=log.append).run(deadline=0.0)
+            break
+        except pause.Paused as e:
+            stops += 1
+            assert "rerun to resume" in str(e) or "stopped after stage" in str(e)
+            O.reset()  # as a new process
+        assert stops < 200
+    assert sum("resumed from its pause" in line for line in log) >= 2 * len(names)
+    assert_same_states(out, tmp_path, names)
+    import csv
+    a, b = (list(csv.DictReader(open(f / "summary.csv"))) for f in (out, tmp_path))
+    for x, y in zip(a, b):
+        for k in ("stage", "phi", "steps", "sim_time", "iter", "max_rate_over_limit", "res_force", "equilibrated", "start"):
+            assert x[k] == y[k], (x["stage"], k)
+
+
+def test_a_paused_type2_aggregation_resumes_on_the_same_trajectory(tmp_path):
+    """The aggregation of a type 2 sample, stopped at its first pause and resumed: the same aggregate."""
+    loading = Loading(program="preparation", pause_interval=2.0, p0_time=5.0)
+    row = paused_row("type2", 30, loading)
+    Study(row, tmp_path / "a", log=lambda *a: None).run(until="prep-aggregated")
+    O.reset()
+    with pytest.raises(pause.Paused, match="prep-aggregated paused at iteration"):
+        Study(row, tmp_path / "b", log=lambda *a: None).run(until="prep-aggregated", deadline=0.0)
+    assert (tmp_path / "b" / "checkpoints" / "prep-aggregated.pause.yade.gz").is_file()
+    O.reset()
+    Study(row, tmp_path / "b", log=lambda *a: None).run(until="prep-aggregated")
+    assert_same_states(tmp_path / "a", tmp_path / "b", ["prep-aggregated"])
+    assert arrays(tmp_path / "a", "prep-aggregated")["pos"].shape[0] == 30
+
+
+def test_without_pauses_the_deadline_stops_between_stages(tmp_path):
+    row = paused_row(loading=Loading(p_max=0.0134))
+    Study(row, tmp_path, log=lambda *a: None).run(until="00-load-p0.01")
+    with pytest.raises(pause.Paused, match="stopped after stage 01-load"):
+        Study(row, tmp_path, log=lambda *a: None).run(deadline=0.0)
+    assert len(Study(row, tmp_path).done()) == 2
+
+
+def test_a_pause_resumed_in_another_loop_is_refused():
+    p = pause.Pauses(ROOT / "x.pause.yade.gz", resume=dict(what="aggregation into a single cluster"))
+    with pytest.raises(RuntimeError, match="saved in the loop 'aggregation"):
+        p.resumed("equilibrium at p = 0.01")
+
+
+def test_a_negative_pause_interval_is_refused():
+    with pytest.raises(ParameterError, match="pause_interval must be >= 0"):
+        Loading(pause_interval=-1)
+
+
+def test_run_sample_stops_with_exit_status_75_and_resumes(tmp_path):
+    table = tmp_path / "tiny.table"
+    table.write_text("description kind n seed mur_over_a program p_max pause_interval\n"
+                     "tiny 'type1' 40 3 0.005 'consolidation' 0.0134 3.0\n")
+    run = lambda *extra: subprocess.run([str(YADE_EXECUTABLE), "-n", "-j1", "-x", str(ROOT / "yade-scripts" / "run_sample.py"),  # noqa: E731
+                                         str(table), "2", "--out", str(tmp_path / "out"), *extra],
+                                        capture_output=True, text=True, timeout=600)
+    first = run("--hours", "0")
+    assert first.returncode == 75, first.stdout[-2000:] + first.stderr[-2000:]
+    assert "00-load-p0.01 paused at iteration" in first.stdout
+    second = run()
+    assert second.returncode == 0, second.stderr[-2000:]
+    assert "resumed from its pause" in second.stdout and "all 3 stages done" in second.stdout
+    bad = run("--hours", "-1")
+    assert bad.returncode != 0 and "--hours must be >= 0" in bad.stderr

@@ -1,0 +1,106 @@
+"""Pauses: checkpoints inside a stage, so that a stage longer than a working session resumes where it stopped.
+
+With Loading.pause_interval > 0, the loop of a stage (compression.run_checking, through equilibrate or
+preparation.aggregate) pauses every pause_interval inertial times, counted from its start, at the first
+equilibrium check at or after each multiple.  A pause
+
+  1. saves the scene, the loop's own state with it (in O.tags: the iteration the loop started at, the next pause,
+     whether the quench viscosities are on, the stage's records), to checkpoints/<stage>.pause.yade.gz, replaced
+     whole or not at all;
+  2. reloads the scene from that file, so that a run interrupted after the pause and resumed by rerunning the study
+     follows the same trajectory as one that went on: the reload detects the contacts anew, which changes the
+     interactions' order and the last bits of the force sums; pause_interval is therefore a numerical parameter
+     recorded with the run, like the time step;
+  3. stops the run (Paused) if its wall-time budget is spent.
+
+When the stage ends, its pause files are removed.  A stage that records its contact history (history_at) does not
+pause: the record lives in memory.
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from pathlib import Path
+
+from yade import O
+
+
+class Paused(Exception):
+    """The run stopped at a pause or between two stages because its wall-time budget was spent; rerun to resume."""
+
+
+#: the tag of O.tags that holds a pause's record (JSON); empty outside a pause
+TAG = "pause"
+
+
+class Pauses:
+    """The pauses of one stage: where they are saved, the state to resume from, the wall-time budget.
+
+    checkpoint: the pause's file (<stage>.pause.yade.gz); None: never pause.
+    resume: the loop state saved by the last pause, for the stage's first loop (None: the stage starts anew).
+    deadline: time.time() after which a pause stops the run.
+    study_state: what the study adds to each pause's record (called at each pause).
+    """
+
+    def __init__(self, checkpoint: Path | None = None, resume: dict | None = None, deadline: float = float("inf"),
+                 study_state=dict):
+        self.checkpoint, self.deadline, self.study_state = checkpoint, deadline, study_state
+        self._resume = resume
+        self.count = 0  # pauses made in this process
+
+    @property
+    def active(self) -> bool:
+        return self.checkpoint is not None
+
+    @property
+    def resuming(self) -> bool:
+        """The stage resumes from a pause: its set-up (building the scene, setting the pressure) is in the scene."""
+        return self._resume is not None
+
+    def resumed(self, what: str) -> dict | None:
+        """The saved state of the loop `what`, once (None when the stage starts anew)."""
+        state, self._resume = self._resume, None
+        if state is not None and state["what"] != what:
+            raise RuntimeError(f"the pause {self.checkpoint} was saved in the loop {state['what']!r}, not in {what!r}: "
+                               f"remove it to restart the stage")
+        return state
+
+    def pause(self, loop_state: dict) -> None:
+        """Save the scene with the loop's state, reload it, stop if the wall-time budget is spent."""
+        save(self.checkpoint, dict(loop=loop_state, study=self.study_state()))
+        load(self.checkpoint)
+        self.count += 1
+        if time.time() >= self.deadline:
+            raise Paused(f"paused at iteration {O.iter}")
+
+
+#: the default for loops run outside a study: no pauses
+NONE = Pauses()
+
+
+def save(checkpoint: Path, record: dict) -> None:
+    """The scene with record in its tags, to checkpoint, replaced whole (a kill leaves the previous pause)."""
+    O.tags[TAG] = json.dumps(record)
+    tmp = checkpoint.with_suffix(".part.gz")
+    O.save(str(tmp))
+    os.replace(tmp, checkpoint)
+    clear()
+
+
+def clear() -> None:
+    """No pause record in the scene (before a stage's own checkpoint is saved)."""
+    O.tags[TAG] = ""
+
+
+def load(checkpoint: Path) -> dict:
+    """Load the scene of a pause; returns its record."""
+    O.load(str(checkpoint))
+    record = json.loads(O.tags[TAG])
+    clear()
+    return record
+
+
+def remove(checkpoint: Path) -> None:
+    """Remove a stage's pause (once the stage has ended)."""
+    checkpoint.unlink(missing_ok=True)
