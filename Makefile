@@ -17,6 +17,9 @@
 #   make bench-stages  four stages of the N = 1400 sample t2RR-s1 rerun from their parents' checkpoints
 #                    (on this machine only) with the plugin's engines and with YADE's loop and integrator:
 #                    the same stages bit for bit, and their wall and CPU times (results/benchmark/stages.md)
+#   make bench-builds OTHER=PREFIX  this build against the one installed under PREFIX (e.g. a clone of the
+#                    revision before a plugin change), alternately on two checkpoints of t2RR-s1 (this
+#                    machine only): steps/s and whether they give the same bits (results/benchmark/builds.md)
 #   make bench-moduli  the elastic-moduli solve against N, 1400 to 11200 (results/benchmark/moduli.md)
 #   make one-step    the report's "one loading step against a numerical setting" (yade-scripts/one_step.py,
 #                    results/one-step/): loading steps of the default sample rerun from their
@@ -43,7 +46,7 @@ STATES       := $(wildcard results/*/*/states/*.npz)
 ONE_STEPS    := $(wildcard results/one-step/*/*.csv)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report bench bench-stages bench-moduli one-step clean-build
+.PHONY: deps yade which-yade run test study report bench bench-stages bench-builds bench-moduli one-step clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -73,6 +76,12 @@ bench: $(YADE)
 bench-stages: $(YADE)
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/stage_speed.py yade-scripts/tables/series-n1400.table 6 \
 	    --stages 11-load-p0.2371,16-load-p1,22-load-p5.623,40-unload-p0.1778
+
+# this build against another install (OTHER=its prefix, e.g. a clone of the revision before a plugin change) on
+# checkpoints of t2RR-s1: results/benchmark/builds.md
+BUILD_CHECKPOINTS ?= results/series-n1400/t2RR-s1/checkpoints/16-load-p1.yade.gz results/series-n1400/t2RR-s1/checkpoints/40-unload-p0.1778.yade.gz
+bench-builds: $(YADE)
+	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/build_speed.py --against $(OTHER) $(BUILD_CHECKPOINTS)
 
 # the moduli solve against N (plain Python, on a committed state): results/benchmark/moduli.md
 bench-moduli:

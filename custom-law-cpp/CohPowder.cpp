@@ -82,19 +82,25 @@ bool Law2_ScGeom_CohPowderPhys_Planar::go(shared_ptr<IGeom>& ig, shared_ptr<IPhy
 {
 	const State& s1 = *Body::byId(I->getId1(), scene)->state;
 	const State& s2 = *Body::byId(I->getId2(), scene)->state;
-	return apply(static_cast<const ScGeom&>(*ig), static_cast<CohPowderPhys&>(*ip), *I, s1.vel, s2.vel, s1.angVel[2], s2.angVel[2]);
+	Load         load;
+	if (!apply(static_cast<const ScGeom&>(*ig), static_cast<CohPowderPhys&>(*ip), *I, s1.vel, s2.vel, s1.angVel[2], s2.angVel[2], load))
+		return false;
+	scene->forces.addForce(I->getId1(), -load.force);
+	scene->forces.addForce(I->getId2(), load.force);
+	scene->forces.addTorque(I->getId1(), Vector3r(0, 0, load.torque1));
+	scene->forces.addTorque(I->getId2(), Vector3r(0, 0, load.torque2));
+	return true;
 }
 
 bool Law2_ScGeom_CohPowderPhys_Planar::apply(
-        const ScGeom& geom, CohPowderPhys& phys, const Interaction& I, const Vector3r& v1, const Vector3r& v2, Real w1, Real w2)
+        const ScGeom& geom, CohPowderPhys& phys, const Interaction& I, const Vector3r& v1, const Vector3r& v2, Real w1, Real w2, Load& load)
 {
 	const Real h       = -geom.penetrationDepth;
 	const bool contact = h < 0;
 	if (!contact && !(h < phys.d0 && phys.f0 > 0)) return false; // out of range: erase (Ig2 keeps real interactions otherwise)
 
-	const Body::id_t id1 = I.getId1(), id2 = I.getId2();
-	const Vector3r&  n   = geom.normal;
-	const Vector3r   t(-n[1], n[0], 0); // e_z x n
+	const Vector3r& n = geom.normal;
+	const Vector3r  t(-n[1], n[0], 0); // e_z x n
 
 	Real hDot = 0;
 	if (contact && phys.cn > 0) {
@@ -133,12 +139,10 @@ bool Law2_ScGeom_CohPowderPhys_Planar::apply(
 	phys.normalForce   = phys.fn * n;
 	phys.shearForce    = tTotal * t;
 
-	const Vector3r force = phys.normalForce + phys.shearForce; // on body 2
-	const Real     arm1 = geom.radius1 + h / 2, arm2 = geom.radius2 + h / 2;
-	scene->forces.addForce(id1, -force);
-	scene->forces.addForce(id2, force);
-	scene->forces.addTorque(id1, Vector3r(0, 0, -arm1 * tTotal - gTotal));
-	scene->forces.addTorque(id2, Vector3r(0, 0, -arm2 * tTotal + gTotal));
+	const Real arm1 = geom.radius1 + h / 2, arm2 = geom.radius2 + h / 2;
+	load.force      = phys.normalForce + phys.shearForce; // on body 2
+	load.torque1    = -arm1 * tTotal - gTotal;
+	load.torque2    = -arm2 * tTotal + gTotal;
 	return true;
 }
 

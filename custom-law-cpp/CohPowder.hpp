@@ -123,10 +123,15 @@ REGISTER_SERIALIZABLE(Ip2_CohPowderMat_CohPowderMat_CohPowderPhys);
 class Law2_ScGeom_CohPowderPhys_Planar : public LawFunctor {
 public:
 	bool go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) override;
+	//! What the contact exerts: force on body 2 (body 1 takes its opposite), torques about z on bodies 1 and 2
+	struct Load {
+		Vector3r force   = Vector3r::Zero();
+		Real     torque1 = 0, torque2 = 0;
+	};
 	//! The law on the interaction I of disks moving at v1, v2 and spinning at w1, w2 about z (go() takes them from the
-	//! bodies' states, InteractionLoop2D from its copies). Updates phys, adds the forces and torques; false when the
-	//! interaction is out of range (to be erased).
-	bool apply(const ScGeom& geom, CohPowderPhys& phys, const Interaction& I, const Vector3r& v1, const Vector3r& v2, Real w1, Real w2);
+	//! bodies' states, InteractionLoop2D from its copies). Updates phys and sets load; false when the interaction is
+	//! out of range (to be erased; load is then zero).
+	bool apply(const ScGeom& geom, CohPowderPhys& phys, const Interaction& I, const Vector3r& v1, const Vector3r& v2, Real w1, Real w2, Load& load);
 	FUNCTOR2D(ScGeom, CohPowderPhys);
 	// clang-format off
 	YADE_CLASS_BASE_DOC(Law2_ScGeom_CohPowderPhys_Planar,LawFunctor,

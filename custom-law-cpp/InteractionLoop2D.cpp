@@ -3,6 +3,8 @@
 #include "PeriStressController2D.hpp"
 #include <lib/base/Math.hpp>
 #include <core/Scene.hpp>
+#include <pkg/common/Collider.hpp>
+#include <pkg/common/ForceResetter.hpp>
 #include <pkg/common/Sphere.hpp>
 #include <pkg/dem/Ig2_Sphere_Sphere_ScGeom.hpp>
 #include <pkg/dem/ScGeom.hpp>
@@ -63,6 +65,12 @@ bool InteractionLoop2D::planarStep(Functors& f)
 	f.phys = static_cast<Ip2_CohPowderMat_CohPowderMat_CohPowderPhys*>(phys);
 	f.law  = static_cast<Law2_ScGeom_CohPowderPhys_Planar*>(law);
 	if (!f.geom->avoidGranularRatcheting) return false;
+#ifdef YADE_OPENMP
+	const bool oneThread = (ompThreads > 0 ? min(ompThreads, omp_get_max_threads()) : omp_get_max_threads()) == 1;
+#else
+	const bool oneThread = true;
+#endif
+	f.sumInTable = oneThread && forcesAreReset();
 	if (!callbacks.empty()) {
 		if (typeid(*callbacks[0]) != typeid(DiagonalStressCb)) return false;
 		auto* stress  = static_cast<DiagonalStressCb*>(callbacks[0].get());
@@ -72,13 +80,56 @@ bool InteractionLoop2D::planarStep(Functors& f)
 	return true;
 }
 
+bool InteractionLoop2D::forcesAreReset() const
+{
+	bool reset = false;
+	for (const auto& e : scene->engines) {
+		if (e.get() == this) return reset;
+		if (dynamic_cast<const ForceResetter*>(e.get())) reset = true;
+		else if (!dynamic_cast<const Collider*>(e.get()))
+			return false;
+	}
+	return false;
+}
+
+void InteractionLoop2D::addLoad(Body::id_t id1, Body::id_t id2, const Law2_ScGeom_CohPowderPhys_Planar::Load& load, bool sumInTable)
+{
+	if (!sumInTable) { // as Law2_ScGeom_CohPowderPhys_Planar::go
+		scene->forces.addForce(id1, -load.force);
+		scene->forces.addForce(id2, load.force);
+		scene->forces.addTorque(id1, Vector3r(0, 0, load.torque1));
+		scene->forces.addTorque(id2, Vector3r(0, 0, load.torque2));
+		return;
+	}
+	disks[id1].force += -load.force;
+	disks[id2].force += load.force;
+	disks[id1].torque += load.torque1;
+	disks[id2].torque += load.torque2;
+}
+
+void InteractionLoop2D::addTableSums()
+{
+	for (long id = 0; id < long(disks.size()); id++) {
+		const Disk& d = disks[id];
+		if (d.force != Vector3r::Zero()) scene->forces.addForce(id, d.force);
+		if (d.torque != 0) scene->forces.addTorque(id, Vector3r(0, 0, d.torque));
+	}
+}
+
 void InteractionLoop2D::copyDisks()
 {
 	const auto& bodies = *scene->bodies;
 	const long  n      = bodies.size();
 	disks.resize(n);
 	const int sphereIndex = Sphere::getClassIndexStatic();
+	constexpr long far = 8, near = 4; // as in prefetch()
 	for (long id = 0; id < n; id++) {
+		if (id + far < n) __builtin_prefetch(bodies[id + far].get());
+		if (id + near < n)
+			if (const Body* next = bodies[id + near].get()) {
+				__builtin_prefetch(next->state.get());
+				__builtin_prefetch(next->shape.get());
+			}
 		const shared_ptr<Body>& b = bodies[id];
 		Disk&                   d = disks[id];
 		d.exists                  = bool(b);
@@ -90,6 +141,8 @@ void InteractionLoop2D::copyDisks()
 		d.pos    = b->state->pos;
 		d.vel    = b->state->vel;
 		d.angVel = b->state->angVel;
+		d.force  = Vector3r::Zero();
+		d.torque = 0;
 	}
 }
 
@@ -149,10 +202,15 @@ void InteractionLoop2D::visit(const shared_ptr<Interaction>& I, const Functors& 
 			        "InteractionLoop2D: no Law2 functor for interaction #" + std::to_string(I->getId1()) + "+" + std::to_string(I->getId2())
 			        + " (geometry " + I->geom->getClassName() + ", physics " + I->phys->getClassName() + ")");
 	}
-	const bool kept = I->functorCache.constLaw.get() == f.law
-	        ? f.law->apply(
-	                static_cast<const ScGeom&>(*I->geom), static_cast<CohPowderPhys&>(*I->phys), *I, d1.vel, d2.vel, d1.angVel[2], d2.angVel[2])
-	        : I->functorCache.constLaw->go(I->geom, I->phys, I.get());
+	bool kept;
+	if (I->functorCache.constLaw.get() == f.law) {
+		Law2_ScGeom_CohPowderPhys_Planar::Load load;
+		kept = f.law->apply(
+		        static_cast<const ScGeom&>(*I->geom), static_cast<CohPowderPhys&>(*I->phys), *I, d1.vel, d2.vel, d1.angVel[2], d2.angVel[2], load);
+		if (kept) addLoad(I->getId1(), I->getId2(), load, f.sumInTable);
+	} else // a law functor cached before the dispatcher was changed adds its forces itself (in another order than
+	       // YADE's loop when the others go to the table)
+		kept = I->functorCache.constLaw->go(I->geom, I->phys, I.get());
 	if (!kept) scene->interactions->requestErase(I);
 
 	if (!I->isReal() || !f.stress) return;
@@ -183,8 +241,28 @@ void InteractionLoop2D::action()
 #ifdef YADE_OPENMP
 #pragma omp parallel for schedule(guided) num_threads(ompThreads > 0 ? min(ompThreads, omp_get_max_threads()) : omp_get_max_threads())
 #endif
-	for (long i = 0; i < size; i++)
+	for (long i = 0; i < size; i++) {
+		prefetch(i, size);
 		visit((*scene->interactions)[i], f, cellHsize);
+	}
+	if (f.sumInTable) addTableSums();
+}
+
+void InteractionLoop2D::prefetch(long i, long size) const
+{
+	// the interactions are read in order, but each lives in its own allocations (Interaction, ScGeom, IPhys) and
+	// refers to two rows of the table: ask for the Interaction some visits ahead, and for what it refers to once it
+	// has had time to arrive. Changes no result.
+	constexpr long far = 8, near = 4;
+	const auto&    container = *scene->interactions;
+	if (i + far < size) __builtin_prefetch(container[i + far].get());
+	if (i + near < size) {
+		const Interaction& J = *container[i + near];
+		__builtin_prefetch(J.geom.get());
+		__builtin_prefetch(J.phys.get());
+		__builtin_prefetch(&disks[J.getId1()]);
+		__builtin_prefetch(&disks[J.getId2()]);
+	}
 }
 
 } // namespace yade

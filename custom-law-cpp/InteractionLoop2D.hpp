@@ -6,17 +6,19 @@
 // computed in one pass, on a table of the disks copied once per step, in YADE's
 // floating-point order: tests/test_interaction_loop_2d.py runs both loops on the same
 // scenes, same bits.
+// Each disk's contact forces are summed in the table and added to the ForceContainer once
+// per disk after the pass (one thread, a container just reset: YADE's sums to the bit);
+// the next interactions' objects are prefetched as the pass goes.
 // Left out: ScGeom's rotation of the last step, which only ScGeom::rotate reads (the
 // planar law keeps its tangential force as a scalar along t and never rotates it).
 #pragma once
 
+#include "CohPowder.hpp"
 #include <core/InteractionLoop.hpp>
 
 namespace yade {
 
 class Ig2_Sphere_Sphere_ScGeom;
-class Ip2_CohPowderMat_CohPowderMat_CohPowderPhys;
-class Law2_ScGeom_CohPowderPhys_Planar;
 class DiagonalStressCb;
 class Cell;
 
@@ -31,6 +33,8 @@ public:
 		bool     clump   = false;        //!< the body is a clump (InteractionLoop skips its interactions)
 		bool     shaped  = false;        //!< the body has a shape
 		bool     sphere  = false;        //!< its shape is a Sphere
+		Vector3r force   = Vector3r::Zero(); //!< this step's sum of the contact forces on it, when the loop sums them here
+		Real     torque  = 0;            //!< the same for the torques about z
 	};
 	//! Ig2_Sphere_Sphere_ScGeom::go with ScGeom::precompute (avoidGranularRatcheting) for disks d1, d2, disk 2 shifted by
 	//! shift2 in the periodic cell (null: not periodic): false if a new interaction is out of range.
@@ -43,12 +47,24 @@ private:
 		Ip2_CohPowderMat_CohPowderMat_CohPowderPhys* phys   = nullptr;
 		Law2_ScGeom_CohPowderPhys_Planar*            law    = nullptr;
 		DiagonalStressCb*                            stress = nullptr; //!< null when the callback is idle this step
+		//! sum each body's contact forces in the table and add the sums to the ForceContainer after the loop: one
+		//! thread, and nothing but a ForceResetter and a collider before this loop (the container holds zeros, so
+		//! the sums are the container's to the bit)
+		bool sumInTable = false;
 	};
 	std::vector<Disk> disks; //!< this step's table, indexed by body id
 	//! Whether this step can take the one-pass loop: one functor of each kind, exactly the study's; no callback but
 	//! a DiagonalStressCb; no sorted loop; no collider that asks the loop to remove the interactions it did not see.
 	bool planarStep(Functors& f);
 	void copyDisks();
+	//! Whether the engines before this one leave the ForceContainer as ForceResetter does (zero)
+	bool forcesAreReset() const;
+	//! The load of the contact of id1 and id2, in the table or the ForceContainer
+	void addLoad(Body::id_t id1, Body::id_t id2, const Law2_ScGeom_CohPowderPhys_Planar::Load& load, bool sumInTable);
+	//! The table's sums to the ForceContainer
+	void addTableSums();
+	//! Ask the memory for what visiting interaction i + a few will read
+	void prefetch(long i, long size) const;
 	//! One interaction, as InteractionLoop::action does it with those functors
 	void visit(const shared_ptr<Interaction>& I, const Functors& f, const Matrix3r& cellHsize);
 
@@ -64,7 +80,9 @@ public:
 		"floating-point order, with the same results to the bit (one thread). Left out: ScGeom's "
 		"record of how the contact frame turned over the step (private; only ScGeom::rotate reads it, and the planar law, "
 		"which keeps its tangential force as a scalar along t, never calls it). Bodies are read from a table of their positions, "
-		"velocities, spins and radii copied once per step. Any other step is InteractionLoop's own.",
+		"velocities, spins and radii copied once per step; on one thread, after nothing but a :yref:`ForceResetter` and a "
+		":yref:`Collider`, each body's contact forces and torques are summed in that table and added to the :yref:`ForceContainer` "
+		"once after the pass (the same sums, in the same order, as the container's). Any other step is InteractionLoop's own.",
 		((long,onePassSteps,0,Attr::readonly,"Number of steps this loop took in one pass (the others went to InteractionLoop) [-]."))
 	);
 	// clang-format on

@@ -1,5 +1,6 @@
 #include "NewtonIntegrator2D.hpp"
 #include <core/Body.hpp>
+#include <core/BodyContainer.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
 
@@ -84,8 +85,26 @@ void NewtonIntegrator2D::action()
 		thrMaxVSq = 0;
 #endif
 	const bool homoDeformOn = periodic && homoDeform, convective = periodic && homoDeform > 1;
-	YADE_PARALLEL_FOREACH_BODY_BEGIN(const shared_ptr<Body>& b, scene->bodies) { integrate(b, homoDeformOn, convective); }
-	YADE_PARALLEL_FOREACH_BODY_END();
+	// YADE_PARALLEL_FOREACH_BODY_BEGIN, with the Body, State and Bound objects of the next bodies asked for ahead
+	// (each lives in its own allocation)
+	BodyContainer& bodies = *scene->bodies;
+	bodies.updateRealBodies();
+	const bool redirect = bodies.useRedirection;
+	const long size     = redirect ? bodies.realBodies.size() : bodies.size();
+	auto       body     = [&](long k) -> const shared_ptr<Body>& { return bodies[redirect ? bodies.realBodies[k] : k]; };
+	constexpr long far = 8, near = 4;
+#ifdef YADE_OPENMP
+#pragma omp parallel for
+#endif
+	for (long k = 0; k < size; k++) {
+		if (k + far < size) __builtin_prefetch(body(k + far).get());
+		if (k + near < size)
+			if (const Body* next = body(k + near).get()) {
+				__builtin_prefetch(next->state.get());
+				__builtin_prefetch(next->bound.get());
+			}
+		if (const shared_ptr<Body>& b = body(k)) integrate(b, homoDeformOn, convective);
+	}
 #ifdef YADE_OPENMP
 	for (const Real& thrMaxVSq : threadMaxVelocitySq)
 		maxVelocitySq = math::max(maxVelocitySq, thrMaxVSq);

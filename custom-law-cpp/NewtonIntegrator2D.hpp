@@ -3,6 +3,7 @@
 // rotating body at every step), which no functor of a disk scene reads.  Positions,
 // velocities and angular velocities follow NewtonIntegrator's equations in its
 // floating-point order: tests/test_newton_2d.py runs both on the same scene, same bits.
+// The loop over the bodies asks for the next bodies' Body, State and Bound objects ahead.
 #pragma once
 
 #include <pkg/dem/NewtonIntegrator.hpp>

@@ -4,7 +4,7 @@ the same bits for the trajectory and every contact's memory, in a periodic cell 
 with functors it does not know (it hands the step to InteractionLoop)."""
 import numpy as np
 from yade import O
-from yade.wrapper import InteractionLoop, InteractionLoop2D
+from yade.wrapper import ForceEngine, InteractionLoop, InteractionLoop2D
 
 import compression
 import preparation
@@ -28,13 +28,16 @@ def contacts() -> np.ndarray:
     return np.array(sorted(rows))
 
 
-def compress(yade_loop: bool, steps: int = 20000, yade_engines: bool = False):
+def compress(yade_loop: bool, steps: int = 20000, yade_engines: bool = False, push: bool = False):
     """The cell-controller test's scene: a 120-disk fluid compressed to P* = 0.1 from rest, with rolling resistance;
-    with YADE's loop (same functors and callback), or with scene.yade_engines (YADE's loop and integrator)."""
+    with YADE's loop (same functors and callback), or with scene.yade_engines (YADE's loop and integrator);
+    push: a ForceEngine pushes ten disks before the loop runs."""
     law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
     compression.set_pressure(0.1, loading)
     assert any(type(e) is InteractionLoop2D for e in O.engines)
+    if push:
+        O.engines = O.engines[:1] + [ForceEngine(ids=list(range(10)), force=(0.05, -0.02, 0))] + O.engines[1:]
     if yade_loop:
         use_yades_loop()
     if yade_engines:
@@ -59,6 +62,20 @@ def test_the_one_pass_loop_gives_yades_trajectory_and_contacts_bit_for_bit():
     assert ours["trace"][-1, 3] > 100 and ours["trace"][-1, 0] < 0.9 * ours["trace"][0, 0]  # compressed into contact
     c = ours["contacts"]
     assert np.abs(c[:, -4]).max() > 0 and np.abs(c[:, -3]).max() > 0  # tangential forces and rolling moments at work
+    for key in ours:
+        assert np.array_equal(ours[key], yades[key]), key
+
+
+def test_with_forces_added_before_the_loop_it_is_still_yades_bit_for_bit():
+    """The loop sums each disk's contact forces in its table and adds the sums to the ForceContainer, which gives
+    YADE's bits only on a container that holds zeros; after another engine's forces it adds each contact's load
+    itself."""
+    ours = compress(yade_loop=False, steps=10000, push=True)
+    O.reset()
+    yades = compress(yade_loop=True, steps=10000, push=True)
+    O.reset()
+    unpushed = compress(yade_loop=False, steps=10000)
+    assert not np.array_equal(ours["pos"], unpushed["pos"])  # the push acted
     for key in ours:
         assert np.array_equal(ours[key], yades[key]), key
 
