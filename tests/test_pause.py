@@ -7,7 +7,7 @@ from yade import O
 import pause
 from conftest import ROOT, YADE_EXECUTABLE
 from params import ContactLaw, Loading, ParameterError, Preparation
-from study import Study
+from study import Study, StudyError
 from table import Row
 from test_study import arrays, assert_same_states
 
@@ -84,6 +84,14 @@ def test_without_pauses_the_deadline_stops_between_stages(tmp_path):
     with pytest.raises(pause.Paused, match="stopped after stage 01-load"):
         Study(row, tmp_path, log=lambda *a: None).run(deadline=0.0)
     assert len(Study(row, tmp_path).done()) == 2
+
+
+def test_an_unreadable_pause_is_a_clear_error(tmp_path):
+    row = paused_row()
+    (tmp_path / "checkpoints").mkdir()
+    (tmp_path / "checkpoints" / "00-load-p0.01.pause.yade.gz").write_bytes(b"not a checkpoint")
+    with pytest.raises(StudyError, match="cannot resume from its pause .* remove it to run the stage again"):
+        Study(row, tmp_path, log=lambda *a: None).run()
 
 
 def test_a_pause_resumed_in_another_loop_is_refused():

@@ -390,7 +390,11 @@ class Study:
         self.log(f"{self.row.description}: stage {stage.name} (from {stage.parent or 'the initial fluid'})")
         pause_file = self.pause_file(stage.name)
         if pause_file.is_file():
-            record = pause.load(pause_file)
+            try:
+                record = pause.load(pause_file)
+            except (RuntimeError, KeyError, ValueError) as e:
+                raise StudyError(f"stage {stage.name}: cannot resume from its pause {pause_file} ({e}): remove it to run the "
+                                 f"stage again from {stage.parent or 'the start'}") from None
             start, iter0, time0, wall_before = (record["study"][k] for k in ("start", "iter0", "time0", "wall_s"))
             resume = record["loop"]
             self.log(f"  resumed from its pause at iteration {O.iter} ({O.iter - iter0} steps, {wall_before:.0f} s in)")
