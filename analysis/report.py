@@ -149,13 +149,23 @@ def provenance(df: pd.DataFrame) -> str:
 
 
 def not_started(results: Path) -> list[str]:
-    """The rows of each table under yade-scripts/tables with no sample folder under results/<table>/ yet."""
+    """The rows of each table under yade-scripts/tables with neither a finished stage nor one under way yet."""
     lines = []
     for table in sorted(numerics.TABLES.glob("*.table")):
         rows = [r.description for r in numerics.check_table(table)]
-        missing = [d for d in rows if not (Path(results) / table.stem / d / "summary.csv").is_file()]
+        missing = [d for d in rows if not any((Path(results) / table.stem / d / f).is_file() for f in ("summary.csv", "progress.json"))]
         if missing:
             lines.append(f"- {table.stem} ({len(rows) - len(missing)} of {len(rows)} started): {', '.join(missing)}")
+    return lines or ["- none"]
+
+
+def in_progress(results: Path) -> list[str]:
+    """Samples with a stage under way, as of its last pause (their progress.json)."""
+    lines = []
+    for f in sorted(Path(results).glob("*/*/progress.json")):
+        r = json.loads(f.read_text())
+        lines.append(f"- {f.parent.parent.name} / {f.parent.name}: stage {r['stage']} ({r['loop']}), {r['steps'] / 1e6:.2f} M steps, "
+                     f"{r['sim_time']:.0f} T0, {r['wall_time_s'] / 3600:.2f} h so far, Phi = {r['phi']:.4f} (last pause {r['date']}, git {r['git']})")
     return lines or ["- none"]
 
 
@@ -515,6 +525,8 @@ def build(results: Path, out: Path) -> Path:
     else:
         parts += ["## Samples and provenance", "", provenance(every), "",
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
+                  "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",
+                  *in_progress(results), "",
                   "Stages that failed (the sample stopped there; its earlier states stand):", "", *failures(results), ""]
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]

@@ -1,4 +1,5 @@
 """Pauses inside a stage (pause.py): a run stopped at a pause and resumed follows the trajectory of one that went on."""
+import json
 import subprocess
 
 import pytest
@@ -35,7 +36,7 @@ def test_a_stage_pauses_and_leaves_no_pause_behind(went_on):
     out, names, log = went_on
     counts = [int(line.split(", ")[-1].split()[0]) for line in log if line.endswith(" pauses")]
     assert len(counts) == len(names) and all(c >= 2 for c in counts), log
-    assert not list((out / "checkpoints").glob("*.pause.*"))
+    assert not list((out / "checkpoints").glob("*.pause.*")) and not (out / "progress.json").exists()
     O.load(str(out / "checkpoints" / f"{names[-1]}.yade.gz"))
     assert O.tags[pause.TAG] == ""  # a stage's own checkpoint carries no pause record
 
@@ -72,6 +73,14 @@ def test_a_paused_type2_aggregation_resumes_on_the_same_trajectory(tmp_path):
     with pytest.raises(pause.Paused, match="prep-aggregated paused at iteration"):
         Study(row, tmp_path / "b", log=lambda *a: None).run(until="prep-aggregated", deadline=0.0)
     assert (tmp_path / "b" / "checkpoints" / "prep-aggregated.pause.yade.gz").is_file()
+    progress = json.loads((tmp_path / "b" / "progress.json").read_text())  # what the report says of a stage under way
+    assert progress["stage"] == "prep-aggregated" and progress["loop"] == "aggregation into a single cluster"
+    assert progress["steps"] == progress["iter"] > 0 and progress["sim_time"] >= 2.0
+    import report
+    line = (f"- {tmp_path.name} / b: stage prep-aggregated (aggregation into a single cluster), {progress['steps'] / 1e6:.2f} M steps, "
+            f"{progress['sim_time']:.0f} T0, {progress['wall_time_s'] / 3600:.2f} h so far, Phi = 0.3600 "
+            f"(last pause {progress['date']}, git {progress['git']})")
+    assert line in report.in_progress(tmp_path.parent)
     O.reset()
     Study(row, tmp_path / "b", log=lambda *a: None).run(until="prep-aggregated")
     assert_same_states(tmp_path / "a", tmp_path / "b", ["prep-aggregated"])

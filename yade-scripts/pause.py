@@ -41,11 +41,12 @@ class Pauses:
     resume: the loop state saved by the last pause, for the stage's first loop (None: the stage starts anew).
     deadline: time.time() after which a pause stops the run.
     study_state: what the study adds to each pause's record (called at each pause).
+    saved: called with the record once a pause is saved (the study writes its progress file).
     """
 
     def __init__(self, checkpoint: Path | None = None, resume: dict | None = None, deadline: float = float("inf"),
-                 study_state=dict):
-        self.checkpoint, self.deadline, self.study_state = checkpoint, deadline, study_state
+                 study_state=dict, saved=lambda record: None):
+        self.checkpoint, self.deadline, self.study_state, self.saved = checkpoint, deadline, study_state, saved
         self._resume = resume
         self.count = 0  # pauses made in this process
 
@@ -68,7 +69,9 @@ class Pauses:
 
     def pause(self, loop_state: dict) -> None:
         """Save the scene with the loop's state, reload it, stop if the wall-time budget is spent."""
-        save(self.checkpoint, dict(loop=loop_state, study=self.study_state()))
+        record = dict(loop=loop_state, study=self.study_state())
+        save(self.checkpoint, record)
+        self.saved(record)
         load(self.checkpoint)
         self.count += 1
         if time.time() >= self.deadline:

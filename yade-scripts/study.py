@@ -13,7 +13,8 @@ planned stages, so that a report can tell missing ones) and, after a stage that
 failed (diverged, or not equilibrated within its time), failure.json with the
 message (removed once that stage succeeds), and, while a stage with pauses
 (Loading.pause_interval > 0, pause.py) runs, its last pause,
-checkpoints/<stage>.pause.yade.gz (removed when the stage ends).
+checkpoints/<stage>.pause.yade.gz, and progress.json (the stage, its steps and
+time so far, as of that pause), both removed when the stage ends.
 A stage is done when its summary row exists.  Every stage, resumed or not, starts
 by loading its parent's checkpoint, so an interrupted and resumed study takes the
 same steps as an uninterrupted one (bitwise on one thread); a stage that paused
@@ -404,7 +405,8 @@ class Study:
         wall0 = time.time()
         compression.reset_stage_records()
         study_state = lambda: dict(start=start, iter0=iter0, time0=time0, wall_s=wall_before + time.time() - wall0)  # noqa: E731
-        pauses = pause.Pauses(pause_file if self.row.loading.pause_interval > 0 else None, resume, deadline, study_state)
+        pauses = pause.Pauses(pause_file if self.row.loading.pause_interval > 0 else None, resume, deadline, study_state,
+                              saved=lambda record: self._write_progress(stage, record))
         try:
             res = stage.action(pauses)
         except compression.NotEquilibrated as e:
@@ -422,8 +424,23 @@ class Study:
         export.write(self.state_file(stage.name), meta=dict(parameters(self.row), stage=row))
         self._append(row)
         pause.remove(pause_file)
+        self.progress_file.unlink(missing_ok=True)
         self.log(f"  done in {wall:.0f} s, {row['steps']} steps: Phi = {row['phi']:.4f}, z = {row['z']:.3f}"
                  + (f", {pauses.count} pauses" if pauses.count else ""))
+
+    @property
+    def progress_file(self) -> Path:
+        return self.out / "progress.json"
+
+    def _write_progress(self, stage: Stage, record: dict) -> None:
+        """progress.json: the stage under way, as of its last pause (committed, unlike the pause: the report reads it)."""
+        study = record["study"]
+        progress = dict(stage=stage.name, iter=O.iter, steps=O.iter - study["iter0"], sim_time=O.time - study["time0"],
+                        wall_time_s=round(study["wall_s"], 1), phi=measure.solid_fraction(), loop=record["loop"]["what"],
+                        date=time.strftime("%Y-%m-%d %H:%M"), git=git_revision())
+        tmp = self.progress_file.with_suffix(".part")
+        tmp.write_text(json.dumps(progress, indent=1) + "\n")
+        os.replace(tmp, self.progress_file)
 
     def _last_saved(self, stage: Stage) -> str:
         return f"the pause of {stage.name}" if self.pause_file(stage.name).is_file() else str(stage.parent)
