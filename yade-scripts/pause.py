@@ -13,7 +13,7 @@ equilibrium check at or after each multiple.  A pause
      recorded with the run, like the time step;
   3. stops the run (Paused) if its wall-time budget is spent.
 
-When the stage ends, its pause files are removed.  A stage that records its contact history (history_at) does not
+When the stage ends, its pause is removed.  A stage that records its contact history (history_at) does not
 pause: the record lives in memory.
 """
 from __future__ import annotations
@@ -92,7 +92,7 @@ def save(checkpoint: Path, record: dict) -> None:
 
 
 def clear() -> None:
-    """No pause record in the scene (before a stage's own checkpoint is saved)."""
+    """No pause record in the scene (only the pause's own file carries one)."""
     O.tags[TAG] = ""
 
 
