@@ -21,6 +21,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from cycler import cycler  # noqa: E402
+
+# twenty distinct line colours, not matplotlib's ten: the figures draw up to a dozen samples (tab20's dark shades, then
+# its light ones)
+plt.rcParams["axes.prop_cycle"] = cycler(color=plt.cm.tab20.colors[0::2] + plt.cm.tab20.colors[1::2])
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
