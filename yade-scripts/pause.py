@@ -19,11 +19,12 @@ pause: the record lives in memory.
 from __future__ import annotations
 
 import json
-import os
 import time
 from pathlib import Path
 
 from yade import O
+
+import scene
 
 
 class Paused(Exception):
@@ -85,9 +86,7 @@ NONE = Pauses()
 def save(checkpoint: Path, record: dict) -> None:
     """The scene with record in its tags, to checkpoint, replaced whole (a kill leaves the previous pause)."""
     O.tags[TAG] = json.dumps(record)
-    tmp = checkpoint.with_suffix(".part.gz")
-    O.save(str(tmp))
-    os.replace(tmp, checkpoint)
+    scene.save(checkpoint)
     clear()
 
 

@@ -9,6 +9,8 @@ the rule, and stops a run that diverges.
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
 
 from yade import Matrix3, O, utils
 from yade.wrapper import (
@@ -176,3 +178,10 @@ def stress_2d():
 def yade_stress(p_2d: float) -> float:
     """The YADE (3D, tension positive) stress that stands for the 2D pressure p_2d."""
     return -p_2d / O.cell.hSize[2, 2]
+
+
+def save(path: Path) -> None:
+    """O.save to path, replaced whole: a kill while saving leaves the previous file."""
+    tmp = Path(path).with_suffix(".part.gz")
+    O.save(str(tmp))
+    os.replace(tmp, path)

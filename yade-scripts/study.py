@@ -418,9 +418,7 @@ class Study:
         wall = wall_before + time.time() - wall0
         row = self._summary_row(stage, res, O.iter - iter0, O.time - time0, wall)
         row["start"] = start
-        tmp = self.checkpoint(stage.name).with_suffix(".part.gz")
-        O.save(str(tmp))
-        os.replace(tmp, self.checkpoint(stage.name))
+        scene.save(self.checkpoint(stage.name))
         export.write(self.state_file(stage.name), meta=dict(parameters(self.row), stage=row))
         self._append(row)
         pause.remove(pause_file)
