@@ -98,7 +98,7 @@ def main(argv):
              this=dict(prefix=str(this), plugin=plugin_build()), other=dict(prefix=str(a.against), plugin=plugin_build_of(a.against)),
              checkpoints=[])
     for c in a.checkpoints:
-        runs = dict(checkpoint=str(c.relative_to(ROOT) if c.resolve().is_relative_to(ROOT) else c), this=[], other=[])
+        runs = dict(checkpoint=str(c.resolve().relative_to(ROOT) if c.resolve().is_relative_to(ROOT) else c), this=[], other=[])
         for k in range(a.rounds):
             for side, prefix in (("this", this), ("other", a.against)):
                 runs[side].append(in_process(prefix, c.resolve(), a.steps))
