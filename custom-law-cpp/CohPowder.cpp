@@ -85,11 +85,16 @@ bool Law2_ScGeom_CohPowderPhys_Planar::go(shared_ptr<IGeom>& ig, shared_ptr<IPhy
 	Load         load;
 	if (!apply(static_cast<const ScGeom&>(*ig), static_cast<CohPowderPhys&>(*ip), *I, s1.vel, s2.vel, s1.angVel[2], s2.angVel[2], load))
 		return false;
-	scene->forces.addForce(I->getId1(), -load.force);
-	scene->forces.addForce(I->getId2(), load.force);
-	scene->forces.addTorque(I->getId1(), Vector3r(0, 0, load.torque1));
-	scene->forces.addTorque(I->getId2(), Vector3r(0, 0, load.torque2));
+	load.addTo(scene->forces, I->getId1(), I->getId2());
 	return true;
+}
+
+void Law2_ScGeom_CohPowderPhys_Planar::Load::addTo(ForceContainer& forces, Body::id_t id1, Body::id_t id2) const
+{
+	forces.addForce(id1, -force);
+	forces.addForce(id2, force);
+	forces.addTorque(id1, Vector3r(0, 0, torque1));
+	forces.addTorque(id2, Vector3r(0, 0, torque2));
 }
 
 bool Law2_ScGeom_CohPowderPhys_Planar::apply(

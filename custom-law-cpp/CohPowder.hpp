@@ -15,6 +15,7 @@
 #pragma once
 
 #include <core/Dispatching.hpp>
+#include <core/ForceContainer.hpp>
 #include <core/GlobalEngine.hpp>
 #include <core/Material.hpp>
 #include <pkg/dem/FrictPhys.hpp>
@@ -127,6 +128,8 @@ public:
 	struct Load {
 		Vector3r force   = Vector3r::Zero();
 		Real     torque1 = 0, torque2 = 0;
+		//! Add it to the bodies id1, id2 in forces
+		void addTo(ForceContainer& forces, Body::id_t id1, Body::id_t id2) const;
 	};
 	//! The law on the interaction I of disks moving at v1, v2 and spinning at w1, w2 about z (go() takes them from the
 	//! bodies' states, InteractionLoop2D from its copies). Updates phys and sets load; false when the interaction is

@@ -95,10 +95,7 @@ bool InteractionLoop2D::forcesAreReset() const
 void InteractionLoop2D::addLoad(Body::id_t id1, Body::id_t id2, const Law2_ScGeom_CohPowderPhys_Planar::Load& load, bool sumInTable)
 {
 	if (!sumInTable) { // as Law2_ScGeom_CohPowderPhys_Planar::go
-		scene->forces.addForce(id1, -load.force);
-		scene->forces.addForce(id2, load.force);
-		scene->forces.addTorque(id1, Vector3r(0, 0, load.torque1));
-		scene->forces.addTorque(id2, Vector3r(0, 0, load.torque2));
+		load.addTo(scene->forces, id1, id2);
 		return;
 	}
 	disks[id1].force += -load.force;
@@ -122,11 +119,10 @@ void InteractionLoop2D::copyDisks()
 	const long  n      = bodies.size();
 	disks.resize(n);
 	const int sphereIndex = Sphere::getClassIndexStatic();
-	constexpr long far = 8, near = 4; // as in prefetch()
 	for (long id = 0; id < n; id++) {
-		if (id + far < n) __builtin_prefetch(bodies[id + far].get());
-		if (id + near < n)
-			if (const Body* next = bodies[id + near].get()) {
+		if (id + prefetchFar < n) __builtin_prefetch(bodies[id + prefetchFar].get());
+		if (id + prefetchNear < n)
+			if (const Body* next = bodies[id + prefetchNear].get()) {
 				__builtin_prefetch(next->state.get());
 				__builtin_prefetch(next->shape.get());
 			}
@@ -253,11 +249,10 @@ void InteractionLoop2D::prefetch(long i, long size) const
 	// the interactions are read in order, but each lives in its own allocations (Interaction, ScGeom, IPhys) and
 	// refers to two rows of the table: ask for the Interaction some visits ahead, and for what it refers to once it
 	// has had time to arrive. Changes no result.
-	constexpr long far = 8, near = 4;
-	const auto&    container = *scene->interactions;
-	if (i + far < size) __builtin_prefetch(container[i + far].get());
-	if (i + near < size) {
-		const Interaction& J = *container[i + near];
+	const auto& container = *scene->interactions;
+	if (i + prefetchFar < size) __builtin_prefetch(container[i + prefetchFar].get());
+	if (i + prefetchNear < size) {
+		const Interaction& J = *container[i + prefetchNear];
 		__builtin_prefetch(J.geom.get());
 		__builtin_prefetch(J.phys.get());
 		__builtin_prefetch(&disks[J.getId1()]);

@@ -63,6 +63,9 @@ private:
 	void addLoad(Body::id_t id1, Body::id_t id2, const Law2_ScGeom_CohPowderPhys_Planar::Load& load, bool sumInTable);
 	//! The table's sums to the ForceContainer
 	void addTableSums();
+	//! How far ahead the passes over interactions and bodies ask for an object, and for what it points to (16 and 8
+	//! were measured no faster, 2026-12-14)
+	static constexpr long prefetchFar = 8, prefetchNear = 4;
 	//! Ask the memory for what visiting interaction i + a few will read
 	void prefetch(long i, long size) const;
 	//! One interaction, as InteractionLoop::action does it with those functors
