@@ -183,16 +183,23 @@ DEFAULT_NUMERICS = ("dt_safety", "i_a", "cell_mass", "cell_damping", "tol_force"
                     "check_interval", "e_t", "e_r", "quench_zeta", "p_factor")
 
 
+def main_series_numerics(params: dict, free: tuple = ()) -> bool:
+    """Whether a sample's parameters (parameters.json) are the main series' for type 2 with RR: mu_R/a = 0.005, kappa,
+    V0/V* and the first pressure at the paper's values, every numerical setting at its default but those in `free`."""
+    loading0, law0, prep0 = Loading(), ContactLaw(mur_over_a=0.005), Preparation(kind="type2")
+    law, prep = params["law"], params["preparation"]
+    return (prep["kind"] == "type2" and law["mur_over_a"] == law0.mur_over_a and law["kappa"] == law0.kappa
+            and prep["v0_over_vstar"] == prep0.v0_over_vstar and prep["first_pressure"] == prep0.first_pressure
+            and all(params["loading"].get(k) == getattr(loading0, k) for k in DEFAULT_NUMERICS if k not in free))
+
+
 def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
     """How the work to equilibrium grows with N (issue 6): type 2 samples with the main series' RR (mu_R/a = 0.005)
     and every numerical setting at its default, the steps and simulated time of their loading stages from P* = 0.01
     to p_top, and of their preparation (aggregation, P = 0)."""
-    loading0, law0, prep0 = Loading(), ContactLaw(mur_over_a=0.005), Preparation(kind="type2")
     rows = []
     for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample") if len(df) else []:
-        params = parameters(g.folder.iloc[0])
-        if any(params["loading"].get(k) != getattr(loading0, k) for k in DEFAULT_NUMERICS) or params["law"]["kappa"] != law0.kappa \
-                or params["preparation"]["v0_over_vstar"] != prep0.v0_over_vstar or params["preparation"]["first_pressure"] != prep0.first_pressure:
+        if not main_series_numerics(parameters(g.folder.iloc[0])):
             continue
         loads = g[(g.branch == "load") & (g.p_star <= p_top * 1.001)]
         prep = g[g.branch == "prep"]
@@ -212,6 +219,71 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
         lines.append(f"| {n} | {len(h)} | {fmt(h.load_steps / 1e6)} | {fmt(h.load_t)} | {fmt(h.load_steps / h.stages / 1e6)} | "
                      f"{fmt(h.prep_steps / 1e6)} | {fmt(h.prep_t)} |")
     return lines
+
+
+def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:
+    """Every first compression from the gel (P* = 0 -> 0.01) of a main-series type 2 sample with RR (any N, any cell
+    mass): the study's own stage 00-load-p0.01 (source "stage"), and each rerun of it from the sample's P = 0 state by
+    yade-scripts/one_step.py (source "rerun", results/one-step/*/runs.csv with stage prep-p0 and setting cell_mass).
+    A sample met in several studies with the same seed, N and cell (the default sample and a study that reran it) counts
+    once, the first in the folders' order. Columns: sample, n, seed, cell_mass, source, phi, duration [T0], rate (largest
+    strain rate over the I_a limit)."""
+    rows = []
+    first = df[(df.stage == "00-load-p0.01") & (df.kind == "type2")] if len(df) else df
+    for _, x in first.iterrows():
+        params = parameters(x.folder)
+        if main_series_numerics(params, free=("cell_mass",)):
+            rows.append(dict(sample=f"{x.study}/{x['sample']}", n=int(x.n), seed=int(x.seed), cell_mass=params["loading"]["cell_mass"], source="stage",
+                             phi=x.phi, duration=x.sim_time, rate=x.get("max_rate_over_limit", math.nan)))
+    for runs in sorted(Path(results).glob("one-step/*/runs.csv")):
+        r = pd.read_csv(runs)
+        for _, x in r[(r.stage == "prep-p0") & (r.setting == "cell_mass")].iterrows():
+            folder = ROOT / Path(x.state).parent.parent
+            if not (folder / "parameters.json").is_file() or not main_series_numerics(parameters(folder), free=("cell_mass",)):
+                continue
+            prep = parameters(folder)["preparation"]
+            rows.append(dict(sample=f"{folder.parent.name}/{folder.name}", n=prep["n"], seed=prep["seed"], cell_mass=x.value,
+                             source="rerun", phi=x.phi, duration=x.duration, rate=x.max_rate_over_limit))
+    t = pd.DataFrame(rows, columns=["sample", "n", "seed", "cell_mass", "source", "phi", "duration", "rate"])
+    return t.drop_duplicates(["n", "seed", "cell_mass", "source"]).reset_index(drop=True)
+
+
+def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tuple) -> list[str]:
+    """Phi after the first compression from the gel (Table II's P* = 0.01, the step Fig. 7 slows down) of type 2 samples
+    with RR, against N and the cell's mass: mean +- seeds' std over the studies' stages and the reruns from the same
+    P = 0 states (first_compressions); the reruns paired by state with the default cell's rerun; paper_phi: the paper's
+    Table II value (value, error), from N = 1400, 5600 and 10976 together."""
+    t = first_compressions(df, results)
+    if t.empty:
+        return ["missing (no first compression of a main-series type 2 sample with RR yet)"]
+    default = Loading().cell_mass
+    lines = [f"Type 2 samples with RR (mu_R/a = 0.005), numerics at their defaults but the cell's mass (in units of the disks' "
+             f"total mass; default {default:g}). \"stage\": the sample's own stage 00-load-p0.01; \"rerun\": the same "
+             "compression rerun from the sample's P = 0 state (yade-scripts/one_step.py; a rebuilt scene, so a replica of the "
+             f"stage with the same cell). Paper (Table II, N = 1400, 5600 and 10976 together): {paper_phi[0]:g} +- {paper_phi[1]:g}.", "",
+             "| N | cell mass | source | samples | Phi(0.01) | Phi - paper | time [T0] | largest strain rate / I_a limit |",
+             "|---|---|---|---|---|---|---|---|"]
+    for (n, mass, source), g in t.groupby(["n", "cell_mass", "source"]):
+        spread = f" +- {g.phi.std(ddof=1):.4f}" if len(g) > 1 else ""
+        rate = g.rate.dropna()
+        lines.append(f"| {n} | {mass:g} | {source} | {len(g)} | {g.phi.mean():.4f}{spread} | {g.phi.mean() - paper_phi[0]:+.4f} | "
+                     f"{g.duration.mean():.0f} | {f'{rate.max():.2f}' if len(rate) else '-'} |")
+    by_sample = t.pivot_table(index=["n", "seed"], columns=["source", "cell_mass"], values="phi", aggfunc="first")
+    pairs = []
+
+    def paired(a, b, what):
+        if a in by_sample and b in by_sample:
+            for n, g in by_sample[[a, b]].dropna().groupby(level="n"):
+                d = g[a] - g[b]
+                pairs.append(f"- N = {n}: {what}: {d.mean():+.4f}" + (f" +- {d.std(ddof=1):.4f}" if len(d) > 1 else "")
+                             + f" ({len(d)} sample{'s' * (len(d) > 1)})")
+
+    for mass in sorted({m for _, m in by_sample.columns if m != default}):
+        paired(("stage", mass), ("stage", default), f"cell mass {mass:g} against {default:g}, the samples' own stages (the same seed and gel)")
+        paired(("rerun", mass), ("rerun", default), f"cell mass {mass:g} against {default:g}, both rerun from the same P = 0 state")
+        paired(("rerun", mass), ("stage", default), f"cell mass {mass:g}, rerun from the P = 0 state, against the default's own stage")
+    paired(("rerun", default), ("stage", default), "the default cell's rerun against the sample's own stage (the compression's chaos)")
+    return lines + (["", "Paired by sample:", "", *pairs] if pairs else [])
 
 
 def extremes(df: pd.DataFrame, results: Path) -> list[str]:

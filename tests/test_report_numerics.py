@@ -3,6 +3,7 @@ import json
 import math
 
 import numpy as np
+import pandas as pd
 
 import report_numerics as numerics
 from params import ContactLaw, Preparation
@@ -38,3 +39,41 @@ def test_a_deviation_is_resolved_only_beyond_twice_the_noise_floor_of_a_differen
     assert "dt0.2 costs 1.00 times dt0.05's disk-steps (3 seeds); resolved: Phi(0.01) +0.0200 (12.2 floors)" in "\n".join(lines)
     assert "Phi(1) +0.0200 +- 0.0000" in "\n".join(lines)
     assert (tmp_path / "error_vs_time.png").is_file()
+
+
+def test_first_compressions_are_grouped_by_n_and_cell_and_the_reruns_paired_by_state(tmp_path):
+    """Hand-built first compressions: two N = 400 samples with the default cell, the same seed again in another study
+    (counted once), a sample with other numerics (left out), one with a light cell, and reruns from one sample's P = 0
+    state with a light and the default cell: the groups' means and spreads against the paper's 0.524, and the
+    differences paired by seed (light against default, stage against stage and rerun against rerun; the default's
+    rerun against its stage)."""
+    def sample(study, name, seed, phi, kappa=1e5, cell_mass=1.0):
+        folder = tmp_path / study / name
+        write_sample(folder, ContactLaw(mur_over_a=0.005, kappa=kappa), Preparation(kind="type2", n=400, seed=seed),
+                     [dict(summary_row("prep-p0", 0.0, 0.36, branch="prep")),
+                      dict(summary_row("00-load-p0.01", 0.01, phi), sim_time=190.0 * cell_mass ** 0.1, max_rate_over_limit=0.06)], {})
+        params = json.loads((folder / "parameters.json").read_text())
+        params["loading"]["cell_mass"] = cell_mass
+        (folder / "parameters.json").write_text(json.dumps(params))
+        return folder
+
+    a = sample("error-vs-time", "ref-s21", 21, 0.55)
+    sample("error-vs-time", "ref-s22", 22, 0.56)
+    sample("quench-zeta", "z0.59", 21, 0.551)  # seed 21 again: the same sample
+    sample("error-vs-time", "kappa1e4-s21", 21, 0.40, kappa=1e4)
+    sample("error-vs-time", "cellmass0.01-s22", 22, 0.54, cell_mass=0.01)
+    folder = tmp_path / "one-step" / "ref-s21-prep-p0-cell_mass"
+    folder.mkdir(parents=True)
+    base = dict(state=str(a / "states" / "prep-p0.npz"), stage="prep-p0", p_from=0.0, p_to=0.01, setting="cell_mass", phi_start=0.36)
+    pd.DataFrame([dict(base, value=0.01, phi=0.530, duration=80.0, max_rate_over_limit=0.3),
+                  dict(base, value=1.0, phi=0.548, duration=200.0, max_rate_over_limit=0.05)]).to_csv(folder / "runs.csv", index=False)
+    lines = numerics.first_compression_against_n(load_samples(tmp_path), tmp_path, (0.524, 0.008))
+    rows = [l for l in lines if l.startswith("| 400 |")]
+    assert rows == ["| 400 | 0.01 | rerun | 1 | 0.5300 | +0.0060 | 80 | 0.30 |",
+                    "| 400 | 0.01 | stage | 1 | 0.5400 | +0.0160 | 120 | 0.06 |",
+                    "| 400 | 1 | rerun | 1 | 0.5480 | +0.0240 | 200 | 0.05 |",
+                    f"| 400 | 1 | stage | 2 | 0.5550 +- {np.std([0.55, 0.56], ddof=1):.4f} | +0.0310 | 190 | 0.06 |"]
+    assert "- N = 400: cell mass 0.01 against 1, the samples' own stages (the same seed and gel): -0.0200 (1 sample)" in lines
+    assert "- N = 400: cell mass 0.01 against 1, both rerun from the same P = 0 state: -0.0180 (1 sample)" in lines
+    assert "- N = 400: cell mass 0.01, rerun from the P = 0 state, against the default's own stage: -0.0200 (1 sample)" in lines
+    assert "- N = 400: the default cell's rerun against the sample's own stage (the compression's chaos): -0.0020 (1 sample)" in lines
