@@ -98,7 +98,7 @@ def table_ii(df: pd.DataFrame) -> str:
         for kind, case, pressure in [("cohesionless", "cohesionless {} P/K_N=1e-5", "P/K_N = 1e-5"), ("type1", "type 1 {} P*=0.01", "P* = 0.01"),
                                      ("type2", "type 2 {} P*=0.01", "P* = 0.01")]:
             for rr in (False, True):
-                sel = df[(df.n == n_disks) & (df.kind == kind) & (df.rr == rr) & (df.mur_over_a <= 0.005) & (df.v0_over_vstar == 9.5)
+                sel = df[(df.n == n_disks) & (df.kind == kind) & (df.rr == rr) & (df.mur_over_a <= 0.005) & df.main_prep
                          & df.stage.str.startswith("00-load")] if len(df) else df
                 if n_disks != PAPER_N and not len(sel):
                     continue
@@ -115,7 +115,7 @@ def table_ii(df: pd.DataFrame) -> str:
 def phi_max(df: pd.DataFrame) -> str:
     """Phi_max of the full consolidation cycle of type 2 samples with RR (section III B), per sample size."""
     ref, ref_pm = paper("Phi_max", "type 2 RR")
-    sel = df[(df.kind == "type2") & df.rr & (df.mur_over_a == 0.005) & (df.program == "consolidation")] if len(df) else df
+    sel = df[(df.kind == "type2") & df.rr & (df.mur_over_a == 0.005) & (df.program == "consolidation") & df.main_prep] if len(df) else df
     out = []
     for n_disks in sizes(df):
         values = []
@@ -287,11 +287,11 @@ COORDINATION_COLOURS = (("z", "black", "z"), ("z_plus", "tab:red", "z+ (compress
 
 def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
     """z, z+, z-, z0 against P* for the cohesive samples (Fig. 17): mean over the samples of each case
-    (kind, RR, N) at each pressure, error bars the sample-to-sample standard deviation; a colour per
+    (kind, RR, N; the main series' preparation only) at each pressure, error bars the sample-to-sample standard deviation; a colour per
     number, a marker per case."""
     from matplotlib.lines import Line2D
 
-    sel = df[df.kind != "cohesionless"]
+    sel = df[(df.kind != "cohesionless") & df.main_prep]
     if sel.empty:
         return None
     rows = []
@@ -334,8 +334,8 @@ def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
 def force_case(sel: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     """The states (loading and unloading) of one case of cohesive samples for Figs. 18-19: the paper's (no RR),
     type 2 first, else the first case with loading states; one sample size (the paper's N, else the largest).
-    Kinds, RR levels and sizes are never pooled.  Returns the rows and the case's label."""
-    sel = sel[(sel.kind != "cohesionless") & sel.branch.isin(["load", "unload"])]
+    Kinds, RR levels, sizes and preparations (main_prep) are never pooled.  Returns the rows and the case's label."""
+    sel = sel[(sel.kind != "cohesionless") & sel.branch.isin(["load", "unload"]) & sel.main_prep]
     for kind, rr in (("type2", False), ("type1", False), ("type2", True), ("type1", True)):
         case = sel[(sel.kind == kind) & (sel.rr == rr) & (sel.mur_over_a <= 0.005)]
         loads = case[case.branch == "load"]
@@ -420,7 +420,7 @@ def table_iii(df: pd.DataFrame) -> str:
     """Eq. 11 fitted to each type 2 sample's loading branch from the paper's P0* on (Table III)."""
     lines = ["| sample | mu_R/a | points | lambda | alpha | P1* | Phi0 | Phi_max | lambda of Eq. 9 (P0* to 0.1) | paper lambda | paper alpha | paper P1* | paper Phi_max |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    loads = df[(df.kind == "type2") & (df.branch == "load")] if len(df) else df
+    loads = df[(df.kind == "type2") & (df.branch == "load") & df.main_prep] if len(df) else df
     for mur in (0.0, 0.005, 0.5):
         case = f"mu_R/a={mur:g}"
         p0 = paper("P0*", case)[0]

@@ -30,7 +30,7 @@ def measure(df: pd.DataFrame) -> pd.DataFrame:
         s = state_file.load(path)
         sc = scattering.of_state(s)
         po = pores.of_state(s)
-        rows.append(dict(sample=r["sample"], n=int(r.n), kind=r.kind, rr=r.rr, mur_over_a=r.mur_over_a, stage=r.stage, p_star=r.p_star, phi=r.phi, d_f_slope=sc.get("d_f_slope", np.nan), d_f_fit=sc.get("d_f", np.nan),
+        rows.append(dict(sample=r["sample"], n=int(r.n), kind=r.kind, rr=r.rr, mur_over_a=r.mur_over_a, main_prep=r.main_prep, stage=r.stage, p_star=r.p_star, phi=r.phi, d_f_slope=sc.get("d_f_slope", np.nan), d_f_fit=sc.get("d_f", np.nan),
                          xi=sc.get("xi", np.nan), xi_err=sc.get("xi_err", np.nan), note=sc.get("error", ""), xi_prime=po["xi_prime"],
                          pores=po["pores"], spanning=po["spanning"], k=sc["k"], i=sc["i"]))
     return pd.DataFrame(rows)
@@ -39,8 +39,8 @@ def measure(df: pd.DataFrame) -> pd.DataFrame:
 def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     """I(k) at the pressures of Fig. 15, averaged over the type 2 samples with RR of each size that have
     them (each sample's I(k) interpolated, in log-log, on the k bins of the first: their cells differ);
-    the paper's N = 1400 solid, other sizes dashed.  Only the main series' RR (mu_R/a = 0.005), as the paper."""
-    g = g[(g.kind == "type2") & (g.mur_over_a == 0.005)]
+    the paper's N = 1400 solid, other sizes dashed.  Only the main series (mu_R/a = 0.005, its preparation), as the paper."""
+    g = g[(g.kind == "type2") & (g.mur_over_a == 0.005) & g.main_prep]
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     drawn = False
     colours = dict(zip(FIG15_PRESSURES, ("tab:blue", "tab:orange", "tab:green", "tab:red")))

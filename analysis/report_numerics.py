@@ -189,7 +189,7 @@ def main_series_numerics(params: dict, free: tuple = ()) -> bool:
     loading0, law0, prep0 = Loading(), ContactLaw(mur_over_a=0.005), Preparation(kind="type2")
     law, prep = params["law"], params["preparation"]
     return (prep["kind"] == "type2" and law["mur_over_a"] == law0.mur_over_a and law["kappa"] == law0.kappa
-            and prep["v0_over_vstar"] == prep0.v0_over_vstar and prep["first_pressure"] == prep0.first_pressure
+            and prep["v0_over_vstar"] == prep0.v0_over_vstar and prep.get("first_pressure", prep0.first_pressure) == prep0.first_pressure
             and all(params["loading"].get(k) == getattr(loading0, k) for k in DEFAULT_NUMERICS if k not in free))
 
 

@@ -7,16 +7,25 @@ the parameters that tell the paper's cases apart (kind, RR or not).
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import pandas as pd
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "yade-scripts"))
+from params import Preparation  # noqa: E402  (plain Python: the preparation's parameters and their defaults)
+
 
 def case_of(params: dict) -> dict:
+    """The parameters that tell the paper's cases apart; main_prep: prepared as the paper's main series (Table II:
+    V0/V* and the first pressure at their defaults), which the pooled figures and tables take alone (the special
+    samples of section III C, other V0/V* or first pressures, are not pooled with them)."""
     law, prep = params["law"], params["preparation"]
     rr = law["mur_over_a"] > 0 and law["kr_over_kn_a2"] > 0
+    paper = Preparation(kind=prep["kind"])  # the first pressure's default depends on the kind (absent: an older run, at it)
+    main = prep["v0_over_vstar"] == paper.v0_over_vstar and prep.get("first_pressure", paper.first_pressure) == paper.first_pressure
     return dict(kind=prep["kind"], rr=rr, mur_over_a=law["mur_over_a"], n=prep["n"], seed=prep["seed"],
-                program=params["loading"]["program"], v0_over_vstar=prep["v0_over_vstar"])
+                program=params["loading"]["program"], v0_over_vstar=prep["v0_over_vstar"], main_prep=main)
 
 
 def parameters(folder) -> dict:

@@ -108,11 +108,13 @@ def test_a_stage_started_from_a_rebuilt_state_file_says_so(tmp_path):
 
 def test_the_force_distributions_show_one_case_the_papers_without_rr_never_pooled():
     """Figs. 18-19 are of samples without RR: type 2 at the paper's N first (its unloading states too, for the
-    overconsolidated state of Fig. 18); other kinds, RR levels and sizes left out."""
-    rows = pd.DataFrame([dict(sample=s, kind=k, rr=rr, mur_over_a=mur, n=n, branch=b) for s, k, rr, mur, n, b in (
+    overconsolidated state of Fig. 18); other kinds, RR levels, sizes and preparations (V0/V* = 95) left out."""
+    rows = pd.DataFrame([dict(sample=s, kind=k, rr=rr, mur_over_a=mur, n=n, branch=b, main_prep=s != "t2-v95")
+                         for s, k, rr, mur, n, b in (
         ("t2-1400", "type2", False, 0.0, 1400, "load"), ("t2-300", "type2", False, 0.0, 300, "load"),
         ("t2RR-1400", "type2", True, 0.005, 1400, "load"), ("t1-1400", "type1", False, 0.0, 1400, "load"),
-        ("t2-1400", "type2", False, 0.0, 1400, "unload"), ("free", "cohesionless", False, 0.0, 1400, "load"))])
+        ("t2-1400", "type2", False, 0.0, 1400, "unload"), ("free", "cohesionless", False, 0.0, 1400, "load"),
+        ("t2-v95", "type2", False, 0.0, 1400, "load"))])
     sel, case = report.force_case(rows)
     assert list(sel["sample"]) == ["t2-1400", "t2-1400"] and list(sel.branch) == ["load", "unload"] and case == "type 2, no RR, N = 1400"
     sel, case = report.force_case(rows[rows["sample"] != "t2-1400"])
