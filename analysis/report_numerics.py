@@ -20,11 +20,11 @@ import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
-from samples import expected_stages, parameters  # noqa: E402
+from samples import case_of, expected_stages, parameters  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "yade-scripts"))
-from params import ContactLaw, Loading, Preparation  # noqa: E402  (plain Python: the parameters and their defaults)
+from params import ContactLaw, Loading  # noqa: E402  (plain Python: the parameters and their defaults)
 from table import check_table  # noqa: E402  (plain Python: the rows of a table)
 
 TABLES = ROOT / "yade-scripts" / "tables"
@@ -184,12 +184,13 @@ DEFAULT_NUMERICS = ("dt_safety", "i_a", "cell_mass", "cell_damping", "tol_force"
 
 
 def main_series_numerics(params: dict, free: tuple = ()) -> bool:
-    """Whether a sample's parameters (parameters.json) are the main series' for type 2 with RR: mu_R/a = 0.005, kappa,
-    V0/V* and the first pressure at the paper's values, every numerical setting at its default but those in `free`."""
-    loading0, law0, prep0 = Loading(), ContactLaw(mur_over_a=0.005), Preparation(kind="type2")
-    law, prep = params["law"], params["preparation"]
-    return (prep["kind"] == "type2" and law["mur_over_a"] == law0.mur_over_a and law["kappa"] == law0.kappa
-            and prep["v0_over_vstar"] == prep0.v0_over_vstar and prep.get("first_pressure", prep0.first_pressure) == prep0.first_pressure
+    """Whether a sample's parameters (parameters.json) are the main series' for type 2 with RR: mu_R/a = 0.005 and
+    kappa at the paper's values, the main series' preparation (samples.case_of's main_prep: V0/V*, first pressure),
+    every numerical setting at its default but those in `free`."""
+    loading0, law0 = Loading(), ContactLaw(mur_over_a=0.005)
+    law = params["law"]
+    return (params["preparation"]["kind"] == "type2" and law["mur_over_a"] == law0.mur_over_a and law["kappa"] == law0.kappa
+            and case_of(params)["main_prep"]
             and all(params["loading"].get(k) == getattr(loading0, k) for k in DEFAULT_NUMERICS if k not in free))
 
 
@@ -239,9 +240,12 @@ def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:
         r = pd.read_csv(runs)
         for _, x in r[(r.stage == "prep-p0") & (r.setting == "cell_mass")].iterrows():
             folder = ROOT / Path(x.state).parent.parent
-            if not (folder / "parameters.json").is_file() or not main_series_numerics(parameters(folder), free=("cell_mass",)):
+            if not (folder / "parameters.json").is_file():
                 continue
-            prep = parameters(folder)["preparation"]
+            params = parameters(folder)
+            if not main_series_numerics(params, free=("cell_mass",)):
+                continue
+            prep = params["preparation"]
             rows.append(dict(sample=f"{folder.parent.name}/{folder.name}", n=prep["n"], seed=prep["seed"], cell_mass=x.value,
                              source="rerun", phi=x.phi, duration=x.duration, rate=x.max_rate_over_limit))
     t = pd.DataFrame(rows, columns=["sample", "n", "seed", "cell_mass", "source", "phi", "duration", "rate"])
@@ -251,8 +255,9 @@ def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:
 def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tuple) -> list[str]:
     """Phi after the first compression from the gel (Table II's P* = 0.01, the step Fig. 7 slows down) of type 2 samples
     with RR, against N and the cell's mass: mean +- seeds' std over the studies' stages and the reruns from the same
-    P = 0 states (first_compressions); the reruns paired by state with the default cell's rerun; paper_phi: the paper's
-    Table II value (value, error), from N = 1400, 5600 and 10976 together."""
+    P = 0 states (first_compressions); differences paired by sample (same N and seed: the same gel): another cell against
+    the default, stage against stage, rerun against rerun and rerun against the default's stage, and the default's rerun
+    against its stage; paper_phi: the paper's Table II value (value, error), from N = 1400, 5600 and 10976 together."""
     t = first_compressions(df, results)
     if t.empty:
         return ["missing (no first compression of a main-series type 2 sample with RR yet)"]
