@@ -27,8 +27,9 @@
 #                    the N = 1400 sample with 0.01 and 1 (about 1.5 h on one core); and the first two
 #                    of those steps with time-step factors 0.025 to 0.2, and 0.0999998 to 0.1000002
 #                    (changes of 1e-6 that show the step's chaos); the first compression (P* = 0 -> 0.01)
-#                    of the N = 1400 samples t2RR-s1..s3 with cell_mass 0.01 and 1, and of the N = 800
-#                    error-vs-time samples with 0.01 (another 3 h); values already run are skipped
+#                    of the N = 1400 samples t2RR-s1..s3 and of the N = 800 and 400 error-vs-time samples
+#                    (n800-s21..s23, ref-s21..s23, whose states only this machine has) with cell_mass 0.01
+#                    and 1 (another 4 h); values already run are skipped
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
 # the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
@@ -98,7 +99,8 @@ one-step: $(YADE)
 	$(ONE_STEP) results/default/t2RR-n300/states/09-load-p0.1334.npz --to 0.1778279410038922 --set dt_safety=0.1,0.1000001,0.0999999,0.1000002,0.0999998,0.025,0.05,0.2
 	$(ONE_STEP) results/default/t2RR-n300/states/14-load-p0.5623.npz --to 0.7498942093324554 --set dt_safety=0.1,0.1000001,0.0999999,0.1000002,0.0999998,0.025,0.05,0.2
 	for s in t2RR-s3 t2RR-s2 t2RR-s1; do $(ONE_STEP) results/series-n1400/$$s/states/prep-p0.npz --to 0.01 --set cell_mass=0.01,1 || exit 1; done
-	for s in n800-s21 n800-s22 n800-s23; do $(ONE_STEP) results/error-vs-time/$$s/states/prep-p0.npz --to 0.01 --set cell_mass=0.01 || exit 1; done
+	for s in n800-s21 n800-s22 n800-s23 ref-s21 ref-s22 ref-s23; do \
+		$(ONE_STEP) results/error-vs-time/$$s/states/prep-p0.npz --to 0.01 --set cell_mass=0.01,1 || exit 1; done
 
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table

@@ -228,14 +228,15 @@ def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:
     yade-scripts/one_step.py (source "rerun", results/one-step/*/runs.csv with stage prep-p0 and setting cell_mass).
     A sample met in several studies with the same seed, N and cell (the default sample and a study that reran it) counts
     once, the first in the folders' order. Columns: sample, n, seed, cell_mass, source, phi, duration [T0], rate (largest
-    strain rate over the I_a limit)."""
+    strain rate over the I_a limit), peak (the largest mean stress over the target pressure, as the cell overshoots it;
+    reruns only, a stage does not record it)."""
     rows = []
     first = df[(df.stage == "00-load-p0.01") & (df.kind == "type2")] if len(df) else df
     for _, x in first.iterrows():
         params = parameters(x.folder)
         if main_series_numerics(params, free=("cell_mass",)):
             rows.append(dict(sample=f"{x.study}/{x['sample']}", n=int(x.n), seed=int(x.seed), cell_mass=params["loading"]["cell_mass"], source="stage",
-                             phi=x.phi, duration=x.sim_time, rate=x.get("max_rate_over_limit", math.nan)))
+                             phi=x.phi, duration=x.sim_time, rate=x.get("max_rate_over_limit", math.nan), peak=math.nan))
     for runs in sorted(Path(results).glob("one-step/*/runs.csv")):
         r = pd.read_csv(runs)
         for _, x in r[(r.stage == "prep-p0") & (r.setting == "cell_mass")].iterrows():
@@ -247,8 +248,9 @@ def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:
                 continue
             prep = params["preparation"]
             rows.append(dict(sample=f"{folder.parent.name}/{folder.name}", n=prep["n"], seed=prep["seed"], cell_mass=x.value,
-                             source="rerun", phi=x.phi, duration=x.duration, rate=x.max_rate_over_limit))
-    t = pd.DataFrame(rows, columns=["sample", "n", "seed", "cell_mass", "source", "phi", "duration", "rate"])
+                             source="rerun", phi=x.phi, duration=x.duration, rate=x.max_rate_over_limit,
+                             peak=x.get("peak_stress_over_p", math.nan)))
+    t = pd.DataFrame(rows, columns=["sample", "n", "seed", "cell_mass", "source", "phi", "duration", "rate", "peak"])
     return t.drop_duplicates(["n", "seed", "cell_mass", "source"]).reset_index(drop=True)
 
 
@@ -266,13 +268,15 @@ def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tupl
              f"total mass; default {default:g}). \"stage\": the sample's own stage 00-load-p0.01; \"rerun\": the same "
              "compression rerun from the sample's P = 0 state (yade-scripts/one_step.py; a rebuilt scene, so a replica of the "
              f"stage with the same cell). Paper (Table II, N = 1400, 5600 and 10976 together): {paper_phi[0]:g} +- {paper_phi[1]:g}.", "",
-             "| N | cell mass | source | samples | Phi(0.01) | Phi - paper | time [T0] | largest strain rate / I_a limit |",
-             "|---|---|---|---|---|---|---|---|"]
+             "| N | cell mass | source | samples | Phi(0.01) | Phi - paper | time [T0] | largest strain rate / I_a limit | "
+             "peak stress / P (range over the samples) |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for (n, mass, source), g in t.groupby(["n", "cell_mass", "source"]):
         spread = f" +- {g.phi.std(ddof=1):.4f}" if len(g) > 1 else ""
-        rate = g.rate.dropna()
+        rate, peak = g.rate.dropna(), g.peak.dropna()
+        peaks = "-" if peak.empty else f"{peak.min():.1f}" + (f"-{peak.max():.1f}" if len(peak) > 1 else "")
         lines.append(f"| {n} | {mass:g} | {source} | {len(g)} | {g.phi.mean():.4f}{spread} | {g.phi.mean() - paper_phi[0]:+.4f} | "
-                     f"{g.duration.mean():.0f} | {f'{rate.max():.2f}' if len(rate) else '-'} |")
+                     f"{g.duration.mean():.0f} | {f'{rate.max():.2f}' if len(rate) else '-'} | {peaks} |")
     by_sample = t.pivot_table(index=["n", "seed"], columns=["source", "cell_mass"], values="phi", aggfunc="first")
     pairs = []
 
@@ -288,7 +292,27 @@ def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tupl
         paired(("rerun", mass), ("rerun", default), f"cell mass {mass:g} against {default:g}, both rerun from the same P = 0 state")
         paired(("rerun", mass), ("stage", default), f"cell mass {mass:g}, rerun from the P = 0 state, against the default's own stage")
     paired(("rerun", default), ("stage", default), "the default cell's rerun against the sample's own stage (the compression's chaos)")
-    return lines + (["", "Paired by sample:", "", *pairs] if pairs else [])
+    return lines + (["", "Paired by sample:", "", *pairs] if pairs else []) + reruns_by_sample(t, default)
+
+
+def reruns_by_sample(t: pd.DataFrame, default: float) -> list[str]:
+    """The reruns of first_compressions, one row per gel (N, seed) rerun with several cells: each cell's Phi(0.01) and
+    the peak of its stress over P (how far the cell overshot the target), and each other cell's Phi less the default's."""
+    reruns = t[t.source == "rerun"].groupby(["n", "seed"]).filter(lambda g: g.cell_mass.nunique() > 1)
+    if reruns.empty:
+        return []
+    masses = sorted(reruns.cell_mass.unique())
+    others = [m for m in masses if m != default] if default in masses else []
+    lines = ["", "Reruns from the same P = 0 state, gel by gel (peak: the largest stress over the target P during the compression):", "",
+             "| N | seed | " + " | ".join(f"Phi, cell {m:g} | peak, cell {m:g}" for m in masses)
+             + "".join(f" | Phi(cell {m:g}) - Phi(cell {default:g})" for m in others) + " |",
+             "|---|---|" + "---|---|" * len(masses) + "---|" * len(others)]
+    for (n, seed), g in reruns.groupby(["n", "seed"]):
+        by_mass = g.drop_duplicates("cell_mass").set_index("cell_mass")
+        cells = [f"{by_mass.phi[m]:.4f} | {by_mass.peak[m]:.1f}" if m in by_mass.index else "- | -" for m in masses]
+        diffs = [f"{by_mass.phi[m] - by_mass.phi[default]:+.4f}" if m in by_mass.index and default in by_mass.index else "-" for m in others]
+        lines.append(f"| {n} | {seed} | " + " | ".join(cells + diffs) + " |")
+    return lines
 
 
 def extremes(df: pd.DataFrame, results: Path) -> list[str]:
