@@ -99,8 +99,9 @@ one-step: $(YADE)
 	$(ONE_STEP) results/default/t2RR-n300/states/09-load-p0.1334.npz --to 0.1778279410038922 --set dt_safety=0.1,0.1000001,0.0999999,0.1000002,0.0999998,0.025,0.05,0.2
 	$(ONE_STEP) results/default/t2RR-n300/states/14-load-p0.5623.npz --to 0.7498942093324554 --set dt_safety=0.1,0.1000001,0.0999999,0.1000002,0.0999998,0.025,0.05,0.2
 	for s in t2RR-s3 t2RR-s2 t2RR-s1; do $(ONE_STEP) results/series-n1400/$$s/states/prep-p0.npz --to 0.01 --set cell_mass=0.01,1 || exit 1; done
-	for s in n800-s21 n800-s22 n800-s23 ref-s21 ref-s22 ref-s23; do \
-		$(ONE_STEP) results/error-vs-time/$$s/states/prep-p0.npz --to 0.01 --set cell_mass=0.01,1 || exit 1; done
+	for s in n800-s21 n800-s22 n800-s23 ref-s21 ref-s22 ref-s23; do state=results/error-vs-time/$$s/states/prep-p0.npz; \
+		if [ ! -f $$state ]; then echo "one-step: skipped $$state (not committed: only the machine that ran $$s has it)"; continue; fi; \
+		$(ONE_STEP) $$state --to 0.01 --set cell_mass=0.01,1 || exit 1; done
 
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table

@@ -309,7 +309,8 @@ def reruns_by_sample(t: pd.DataFrame, default: float) -> list[str]:
              "|---|---|" + "---|---|" * len(masses) + "---|" * len(others)]
     for (n, seed), g in reruns.groupby(["n", "seed"]):
         by_mass = g.drop_duplicates("cell_mass").set_index("cell_mass")
-        cells = [f"{by_mass.phi[m]:.4f} | {by_mass.peak[m]:.1f}" if m in by_mass.index else "- | -" for m in masses]
+        cells = [f"{by_mass.phi[m]:.4f} | " + ("-" if math.isnan(by_mass.peak[m]) else f"{by_mass.peak[m]:.1f}") if m in by_mass.index
+                 else "- | -" for m in masses]
         diffs = [f"{by_mass.phi[m] - by_mass.phi[default]:+.4f}" if m in by_mass.index and default in by_mass.index else "-" for m in others]
         lines.append(f"| {n} | {seed} | " + " | ".join(cells + diffs) + " |")
     return lines
