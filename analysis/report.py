@@ -540,7 +540,7 @@ def build(results: Path, out: Path) -> Path:
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
                   "## The first compression against N and the cell's mass (issue 6)", "",
-                  *numerics.first_compression_against_n(every, results, paper("Phi", "type 2 RR P*=0.01")), "",
+                  *numerics.first_compression_against_n(every, results, paper("Phi", "type 2 RR P*=0.01"), out), "",
                   "## Stiff and extreme cases (issue 6)", "", *numerics.extremes(every, results), "",
                   "## The cell's dynamics and the solid fraction of direct compressions", "",
                   *numerics.cell_dynamics(every, {"cohesionless": paper("Phi", "cohesionless noRR P/K_N=1e-5"),

@@ -15,6 +15,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker as ticker  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
@@ -228,15 +229,16 @@ def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:
     yade-scripts/one_step.py (source "rerun", results/one-step/*/runs.csv with stage prep-p0 and setting cell_mass).
     A sample met in several studies with the same seed, N and cell (the default sample and a study that reran it) counts
     once, the first in the folders' order. Columns: sample, n, seed, cell_mass, source, phi, duration [T0], rate (largest
-    strain rate over the I_a limit), peak (the largest mean stress over the target pressure, as the cell overshoots it;
-    reruns only, a stage does not record it)."""
+    strain rate over the I_a limit), peak and peak_1t (the largest mean stress over the target pressure, instantaneous
+    and averaged over one inertial time: impacts, and the cell's sustained overshoot; reruns only, a stage does not record
+    its stress)."""
     rows = []
     first = df[(df.stage == "00-load-p0.01") & (df.kind == "type2")] if len(df) else df
     for _, x in first.iterrows():
         params = parameters(x.folder)
         if main_series_numerics(params, free=("cell_mass",)):
             rows.append(dict(sample=f"{x.study}/{x['sample']}", n=int(x.n), seed=int(x.seed), cell_mass=params["loading"]["cell_mass"], source="stage",
-                             phi=x.phi, duration=x.sim_time, rate=x.get("max_rate_over_limit", math.nan), peak=math.nan))
+                             phi=x.phi, duration=x.sim_time, rate=x.get("max_rate_over_limit", math.nan), peak=math.nan, peak_1t=math.nan))
     for runs in sorted(Path(results).glob("one-step/*/runs.csv")):
         r = pd.read_csv(runs)
         for _, x in r[(r.stage == "prep-p0") & (r.setting == "cell_mass")].iterrows():
@@ -247,19 +249,22 @@ def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:
             if not main_series_numerics(params, free=("cell_mass",)):
                 continue
             prep = params["preparation"]
+            trace = trace_of(runs, x.value)
             rows.append(dict(sample=f"{folder.parent.name}/{folder.name}", n=prep["n"], seed=prep["seed"], cell_mass=x.value,
                              source="rerun", phi=x.phi, duration=x.duration, rate=x.max_rate_over_limit,
-                             peak=x.get("peak_stress_over_p", math.nan)))
-    t = pd.DataFrame(rows, columns=["sample", "n", "seed", "cell_mass", "source", "phi", "duration", "rate", "peak"])
+                             peak=x.get("peak_stress_over_p", math.nan),
+                             peak_1t=math.nan if trace is None else stress_over_1t(trace, x.p_to).max()))
+    t = pd.DataFrame(rows, columns=["sample", "n", "seed", "cell_mass", "source", "phi", "duration", "rate", "peak", "peak_1t"])
     return t.drop_duplicates(["n", "seed", "cell_mass", "source"]).reset_index(drop=True)
 
 
-def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tuple) -> list[str]:
+def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tuple, out: Path | None = None) -> list[str]:
     """Phi after the first compression from the gel (Table II's P* = 0.01, the step Fig. 7 slows down) of type 2 samples
     with RR, against N and the cell's mass: mean +- seeds' std over the studies' stages and the reruns from the same
     P = 0 states (first_compressions); differences paired by sample (same N and seed: the same gel): another cell against
     the default, stage against stage, rerun against rerun and rerun against the default's stage, and the default's rerun
-    against its stage; paper_phi: the paper's Table II value (value, error), from N = 1400, 5600 and 10976 together."""
+    against its stage; paper_phi: the paper's Table II value (value, error), from N = 1400, 5600 and 10976 together.
+    With out, also the figure out/first_compression_vs_n.png (first_compression_figure)."""
     t = first_compressions(df, results)
     if t.empty:
         return ["missing (no first compression of a main-series type 2 sample with RR yet)"]
@@ -269,14 +274,14 @@ def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tupl
              "compression rerun from the sample's P = 0 state (yade-scripts/one_step.py; a rebuilt scene, so a replica of the "
              f"stage with the same cell). Paper (Table II, N = 1400, 5600 and 10976 together): {paper_phi[0]:g} +- {paper_phi[1]:g}.", "",
              "| N | cell mass | source | samples | Phi(0.01) | Phi - paper | time [T0] | largest strain rate / I_a limit | "
-             "peak stress / P (range over the samples) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "peak stress / P, instantaneous (range over the samples) | peak stress / P, mean over 1 T0 (range) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for (n, mass, source), g in t.groupby(["n", "cell_mass", "source"]):
         spread = f" +- {g.phi.std(ddof=1):.4f}" if len(g) > 1 else ""
-        rate, peak = g.rate.dropna(), g.peak.dropna()
-        peaks = "-" if peak.empty else f"{peak.min():.1f}" + (f"-{peak.max():.1f}" if len(peak) > 1 else "")
+        rate = g.rate.dropna()
         lines.append(f"| {n} | {mass:g} | {source} | {len(g)} | {g.phi.mean():.4f}{spread} | {g.phi.mean() - paper_phi[0]:+.4f} | "
-                     f"{g.duration.mean():.0f} | {f'{rate.max():.2f}' if len(rate) else '-'} | {peaks} |")
+                     f"{g.duration.mean():.0f} | {f'{rate.max():.2f}' if len(rate) else '-'} | {value_range(g.peak)} | "
+                     f"{value_range(g.peak_1t)} |")
     by_sample = t.pivot_table(index=["n", "seed"], columns=["source", "cell_mass"], values="phi", aggfunc="first")
     pairs = []
 
@@ -292,24 +297,60 @@ def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tupl
         paired(("rerun", mass), ("rerun", default), f"cell mass {mass:g} against {default:g}, both rerun from the same P = 0 state")
         paired(("rerun", mass), ("stage", default), f"cell mass {mass:g}, rerun from the P = 0 state, against the default's own stage")
     paired(("rerun", default), ("stage", default), "the default cell's rerun against the sample's own stage (the compression's chaos)")
-    return lines + (["", "Paired by sample:", "", *pairs] if pairs else []) + reruns_by_sample(t, default)
+    figure = []
+    if out is not None:
+        first_compression_figure(t, default, paper_phi, out / "first_compression_vs_n.png")
+        figure = ["", "![Phi(0.01) against N](first_compression_vs_n.png)"]
+    return lines + (["", "Paired by sample:", "", *pairs] if pairs else []) + reruns_by_sample(t, default) + figure
+
+
+def first_compression_figure(t: pd.DataFrame, default: float, paper_phi: tuple, path: Path) -> None:
+    """Phi(0.01) against N (first_compressions' table t): each gel (small marks) and the mean +- seeds' std of each cell
+    and source, the default cell's stages and reruns, the other cells' stages and reruns; the paper's Table II band."""
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    ax.axhspan(paper_phi[0] - paper_phi[1], paper_phi[0] + paper_phi[1], color="0.85", label="paper, Table II (N = 1400-10976)")
+    groups = sorted(t.groupby(["cell_mass", "source"]), key=lambda kv: (kv[0][0] != default, kv[0]))
+    for k, ((mass, source), g) in enumerate(groups):
+        shift = 1.0 + 0.04 * (k - (len(groups) - 1) / 2)  # side by side on the log axis
+        colour = "C0" if mass == default else f"C{1 + k}"
+        marker = "o" if source == "stage" else "^"
+        ax.plot(g.n * shift, g.phi, marker, color=colour, ms=3, alpha=0.5)
+        m = g.groupby("n").phi
+        ax.errorbar(np.array(m.mean().index) * shift, m.mean(), yerr=m.std(ddof=1).fillna(0), fmt=marker + "-", color=colour, ms=6,
+                    capsize=3, lw=1, label=f"cell mass {mass:g}{' (default)' if mass == default else ''}, {source}s")
+    ax.set_xscale("log")
+    ax.set_xticks(sorted(t.n.unique()))
+    ax.xaxis.set_major_formatter(ticker.FormatStrFormatter("%d"))
+    ax.xaxis.set_minor_formatter(ticker.NullFormatter())
+    ax.set_xlabel("N (disks)")
+    ax.set_ylabel("Phi after the first compression, P* = 0 -> 0.01")
+    ax.set_title("Type 2 with RR: first compression from the gel", fontsize=10)
+    ax.legend(fontsize=7)
+    plotting.save(fig, path)
+
+
+def value_range(x: pd.Series) -> str:
+    """"lowest-highest" of x's values to one decimal ("-" if none)."""
+    x = x.dropna()
+    return "-" if x.empty else f"{x.min():.1f}" + (f"-{x.max():.1f}" if len(x) > 1 else "")
 
 
 def reruns_by_sample(t: pd.DataFrame, default: float) -> list[str]:
     """The reruns of first_compressions, one row per gel (N, seed) rerun with several cells: each cell's Phi(0.01) and
-    the peak of its stress over P (how far the cell overshot the target), and each other cell's Phi less the default's."""
+    the peaks of its stress over P (instantaneous, and over 1 T0), and each other cell's Phi less the default's."""
     reruns = t[t.source == "rerun"].groupby(["n", "seed"]).filter(lambda g: g.cell_mass.nunique() > 1)
     if reruns.empty:
         return []
     masses = sorted(reruns.cell_mass.unique())
     others = [m for m in masses if m != default] if default in masses else []
-    lines = ["", "Reruns from the same P = 0 state, gel by gel (peak: the largest stress over the target P during the compression):", "",
-             "| N | seed | " + " | ".join(f"Phi, cell {m:g} | peak, cell {m:g}" for m in masses)
+    lines = ["", "Reruns from the same P = 0 state, gel by gel (peaks: the largest mean stress over the target P during the "
+             "compression, instantaneous / averaged over 1 T0):", "",
+             "| N | seed | " + " | ".join(f"Phi, cell {m:g} | peaks, cell {m:g}" for m in masses)
              + "".join(f" | Phi(cell {m:g}) - Phi(cell {default:g})" for m in others) + " |",
              "|---|---|" + "---|---|" * len(masses) + "---|" * len(others)]
     for (n, seed), g in reruns.groupby(["n", "seed"]):
         by_mass = g.drop_duplicates("cell_mass").set_index("cell_mass")
-        cells = [f"{by_mass.phi[m]:.4f} | " + ("-" if math.isnan(by_mass.peak[m]) else f"{by_mass.peak[m]:.1f}") if m in by_mass.index
+        cells = [f"{by_mass.phi[m]:.4f} | {value_range(by_mass.peak[[m]])} / {value_range(by_mass.peak_1t[[m]])}" if m in by_mass.index
                  else "- | -" for m in masses]
         diffs = [f"{by_mass.phi[m] - by_mass.phi[default]:+.4f}" if m in by_mass.index and default in by_mass.index else "-" for m in others]
         lines.append(f"| {n} | {seed} | " + " | ".join(cells + diffs) + " |")
@@ -374,6 +415,19 @@ def cell_dynamics(df: pd.DataFrame, paper_phi: dict) -> list[str]:
     return lines
 
 
+def trace_of(runs: Path, value: float) -> pd.DataFrame | None:
+    """The trace of one run of one_step.py (runs: its runs.csv; value: the setting's value), None if not written."""
+    f = runs.parent / f"trace-{value:.10g}.csv"
+    return pd.read_csv(f) if f.is_file() else None
+
+
+def stress_over_1t(trace: pd.DataFrame, p: float) -> pd.Series:
+    """The trace's mean stress (sigma_1 + sigma_2) / 2 over the target pressure p, averaged over one inertial time (its
+    columns are in units of T): the cell's sustained overshoot, without the instantaneous peaks of impacts."""
+    window = max(1, int(round(1.0 / max(trace.t.diff().median(), 1e-9))))
+    return (0.5 * (trace.sigma1 + trace.sigma2) / p).rolling(window, center=True, min_periods=1).mean()
+
+
 def one_step(results: Path, out: Path) -> list[str]:
     """One loading step rerun from the same saved state with several values of a numerical setting
     (yade-scripts/one_step.py, results/one-step/<case>/runs.csv and trace-<value>.csv): the step's Phi,
@@ -408,12 +462,9 @@ def one_step(results: Path, out: Path) -> list[str]:
                          f"{x.max_kinetic:.2g} | {x.max_rate_over_limit:.3f} | {x.equilibrated} | {x.wall_time_s:.0f} |")
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))
         for k, (_, x) in enumerate(r.iterrows()):
-            t = pd.read_csv(runs.parent / f"trace-{x.value:.10g}.csv")
+            t = trace_of(runs, x.value)
             colour = plt.cm.viridis(0.85 * k / max(1, len(r) - 1))
-            stress = 0.5 * (t.sigma1 + t.sigma2) / x.p_to
-            window = max(1, int(round(1.0 / max(t.t.diff().median(), 1e-9))))  # one inertial time
-            a1.plot(t.t, stress.rolling(window, center=True, min_periods=1).mean(), color=colour, lw=1.0,
-                    label=f"{x.setting} = {x.value:.7g}")
+            a1.plot(t.t, stress_over_1t(t, x.p_to), color=colour, lw=1.0, label=f"{x.setting} = {x.value:.7g}")
             a2.plot(t.t, t.phi, color=colour, lw=1.2)
         a1.axhline(1, color="k", lw=0.5, ls=":")
         a1.set_xlabel("t [T]")

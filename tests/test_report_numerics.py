@@ -65,18 +65,24 @@ def test_first_compressions_are_grouped_by_n_and_cell_and_the_reruns_paired_by_s
     folder = tmp_path / "one-step" / "ref-s21-prep-p0-cell_mass"
     folder.mkdir(parents=True)
     base = dict(state=str(a / "states" / "prep-p0.npz"), stage="prep-p0", p_from=0.0, p_to=0.01, setting="cell_mass", phi_start=0.36)
-    pd.DataFrame([dict(base, value=0.01, phi=0.530, duration=80.0, max_rate_over_limit=0.3, peak_stress_over_p=4.04),
-                  dict(base, value=1.0, phi=0.548, duration=200.0, max_rate_over_limit=0.05, peak_stress_over_p=21.96)]).to_csv(
+    pd.DataFrame([dict(base, value=0.01, phi=0.530, duration=80.0, max_rate_over_limit=0.3, peak_stress_over_p=4.0),
+                  dict(base, value=1.0, phi=0.548, duration=200.0, max_rate_over_limit=0.05, peak_stress_over_p=21.0)]).to_csv(
         folder / "runs.csv", index=False)
-    lines = numerics.first_compression_against_n(load_samples(tmp_path), tmp_path, (0.524, 0.008))
+    # their stress traces, sampled every T0 / 20: the light cell holds 4 P for 2 T0 (its mean over 1 T0 peaks at 4 too);
+    # the default's one sample at 21 P, among samples at P, peaks at (19 + 21) / 20 = 2 over 1 T0
+    t = np.arange(200) * 0.05
+    for value, stress in ((0.01, np.where(t < 2.0, 4.0, 1.0)), (1, np.where(np.arange(200) == 100, 21.0, 1.0))):
+        pd.DataFrame(dict(t=t, sigma1=0.01 * stress, sigma2=0.01 * stress, phi=0.5)).to_csv(folder / f"trace-{value}.csv", index=False)
+    lines = numerics.first_compression_against_n(load_samples(tmp_path), tmp_path, (0.524, 0.008), tmp_path)
     rows = [l for l in lines if l.startswith("| 400 |") and (" | stage | " in l or " | rerun | " in l)]
-    assert rows == ["| 400 | 0.01 | rerun | 1 | 0.5300 | +0.0060 | 80 | 0.30 | 4.0 |",
-                    "| 400 | 0.01 | stage | 1 | 0.5400 | +0.0160 | 120 | 0.06 | - |",
-                    "| 400 | 1 | rerun | 1 | 0.5480 | +0.0240 | 200 | 0.05 | 22.0 |",
-                    f"| 400 | 1 | stage | 2 | 0.5550 +- {np.std([0.55, 0.56], ddof=1):.4f} | +0.0310 | 190 | 0.06 | - |"]
+    assert rows == ["| 400 | 0.01 | rerun | 1 | 0.5300 | +0.0060 | 80 | 0.30 | 4.0 | 4.0 |",
+                    "| 400 | 0.01 | stage | 1 | 0.5400 | +0.0160 | 120 | 0.06 | - | - |",
+                    "| 400 | 1 | rerun | 1 | 0.5480 | +0.0240 | 200 | 0.05 | 21.0 | 2.0 |",
+                    f"| 400 | 1 | stage | 2 | 0.5550 +- {np.std([0.55, 0.56], ddof=1):.4f} | +0.0310 | 190 | 0.06 | - | - |"]
     assert "- N = 400: cell mass 0.01 against 1, the samples' own stages (the same seed and gel): -0.0200 (1 sample)" in lines
     assert "- N = 400: cell mass 0.01 against 1, both rerun from the same P = 0 state: -0.0180 (1 sample)" in lines
     assert "- N = 400: cell mass 0.01, rerun from the P = 0 state, against the default's own stage: -0.0200 (1 sample)" in lines
     assert "- N = 400: the default cell's rerun against the sample's own stage (the compression's chaos): -0.0020 (1 sample)" in lines
-    # the gel rerun with both cells, its row: each cell's Phi and peak, and the light cell's Phi less the default's
-    assert lines[-1] == "| 400 | 21 | 0.5300 | 4.0 | 0.5480 | 22.0 | -0.0180 |"
+    # the gel rerun with both cells, its row: each cell's Phi and peaks, and the light cell's Phi less the default's
+    assert lines[-3] == "| 400 | 21 | 0.5300 | 4.0 / 4.0 | 0.5480 | 21.0 / 2.0 | -0.0180 |"
+    assert lines[-1] == "![Phi(0.01) against N](first_compression_vs_n.png)" and (tmp_path / "first_compression_vs_n.png").is_file()
