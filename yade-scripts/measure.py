@@ -47,12 +47,12 @@ def remove_drift() -> None:
     not at the origin; the drift alone would break the kinetic-energy criterion.
     """
     grad = O.cell.velGrad
-    bs = disks()
-    m = sum(b.state.mass for b in bs)
-    drift = sum(((b.state.vel - grad * b.state.pos) * b.state.mass for b in bs), type(grad * bs[0].state.pos)()) / m
+    states = [b.state for b in disks()]
+    m = sum(s.mass for s in states)
+    drift = sum(((s.vel - grad * s.pos) * s.mass for s in states), type(grad * states[0].pos)()) / m
     drift[2] = 0.0
-    for b in bs:
-        b.state.vel = b.state.vel - drift
+    for s in states:
+        s.vel = s.vel - drift
 
 
 def stop_free_spins() -> int:
@@ -78,9 +78,10 @@ def stop_free_spins() -> int:
 
 def current_residuals(pressure: float, f0: float) -> Residuals:
     """The four equilibrium residuals of section II D 1 at the 2D pressure `pressure`."""
-    bs = disks()
-    forces = np.array([tuple(O.forces.f(b.id))[:2] for b in bs])
-    moments = np.array([O.forces.t(b.id)[2] for b in bs])
+    container = O.forces  # a new wrapper at every access of O.forces: once, not twice per disk
+    ids = [b.id for b in disks()]
+    forces = np.array([(f[0], f[1]) for f in map(container.f, ids)])
+    moments = np.array([container.t(i)[2] for i in ids])
     s = scene.stress_2d()
     return residuals(forces, moments, (s[0][0], s[1][1]), pressure, kinetic_energy_per_grain(), f0)
 
