@@ -198,7 +198,8 @@ def main_series_numerics(params: dict, free: tuple = ()) -> bool:
 def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
     """How the work to equilibrium grows with N (issue 6): type 2 samples with the main series' RR (mu_R/a = 0.005)
     and every numerical setting at its default, the steps and simulated time of their loading stages from P* = 0.01
-    to p_top, and of their preparation (aggregation, P = 0)."""
+    to p_top, and of their preparation (aggregation, P = 0); with three sizes or more, the power laws N^b of the
+    loading's steps and simulated time (power_law)."""
     rows = []
     for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample") if len(df) else []:
         if not main_series_numerics(parameters(g.folder.iloc[0])):
@@ -220,7 +221,23 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
     for n, h in t.groupby("n"):
         lines.append(f"| {n} | {len(h)} | {fmt(h.load_steps / 1e6)} | {fmt(h.load_t)} | {fmt(h.load_steps / h.stages / 1e6)} | "
                      f"{fmt(h.prep_steps / 1e6)} | {fmt(h.prep_t)} |")
+    if t.n.nunique() >= 3:
+        (b, db), (c, dc) = power_law(t.n, t.load_steps), power_law(t.n, t.load_t)
+        lines += ["", f"Fitted over the {len(t)} samples (least squares of the logarithms, one standard error): the loading's steps grow "
+                  f"as N^{b:.2f} (+- {db:.2f}) and its simulated time as N^{c:.2f} (+- {dc:.2f}); a step costs about N (disks and "
+                  f"contacts: \"Speed\" in the README), so a loading's work grows as N^{1 + b:.2f}."]
     return lines
+
+
+def power_law(x, y) -> tuple[float, float]:
+    """The exponent b of y = c x^b fitted by least squares to (ln x, ln y), and its standard error (0 for an exact fit)."""
+    lx, ly = np.log(np.asarray(x, dtype=float)), np.log(np.asarray(y, dtype=float))
+    design = np.column_stack([lx, np.ones_like(lx)])
+    coef, *_ = np.linalg.lstsq(design, ly, rcond=None)
+    resid = ly - design @ coef
+    dof = max(1, len(lx) - 2)
+    cov = (resid @ resid / dof) * np.linalg.inv(design.T @ design)
+    return float(coef[0]), float(math.sqrt(cov[0, 0]))
 
 
 def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:

@@ -86,3 +86,26 @@ def test_first_compressions_are_grouped_by_n_and_cell_and_the_reruns_paired_by_s
     # the gel rerun with both cells, its row: each cell's Phi and peaks, and the light cell's Phi less the default's
     assert lines[-3] == "| 400 | 21 | 0.5300 | 4.0 / 4.0 | 0.5480 | 21.0 / 2.0 | -0.0180 |"
     assert lines[-1] == "![Phi(0.01) against N](first_compression_vs_n.png)" and (tmp_path / "first_compression_vs_n.png").is_file()
+
+
+def test_the_steps_to_equilibrium_against_n_are_tabulated_and_fitted_by_a_power_law(tmp_path):
+    """Hand-built loadings whose steps grow as N^0.5 and whose simulated time as N^0.25, two seeds a size 10 % apart
+    (the same at every size): the table's means, and the fitted exponents, exact, with the standard error of a slope
+    whose residuals are +- ln(1.1) / 2 about it."""
+    for n in (200, 400, 800):
+        for seed, scale in ((1, 1.0), (2, 1.1)):
+            steps, time = scale * 1e4 * math.sqrt(n), scale * 10 * n ** 0.25
+            rows = [summary_row("prep-p0", 0.0, 0.36, branch="prep")]
+            rows += [dict(summary_row(f"{k:02d}-load-p{p:.4g}", p, 0.5), steps=steps / len(LADDER), sim_time=time / len(LADDER))
+                     for k, p in enumerate(LADDER)]
+            write_sample(tmp_path / "series" / f"n{n}-s{seed}", ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=n, seed=seed), rows, {})
+    write_sample(tmp_path / "series" / "short", ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=1400, seed=3),
+                 [summary_row("00-load-p0.01", 0.01, 0.5)], {})  # not loaded to P* = 1.334 yet: left out
+    lines = numerics.steps_against_n(load_samples(tmp_path))
+    row = next(l for l in lines if l.startswith("| 400 |"))
+    assert row.split(" | ")[1:3] == ["2", f"{1.05e4 * 20 / 1e6:.3g} +- {0.1e4 * 20 / math.sqrt(2) / 1e6:.2g}"]
+    assert not any(l.startswith("| 1400 |") for l in lines)
+    lx = np.log([200, 200, 400, 400, 800, 800])
+    error = math.sqrt(6 * (math.log(1.1) / 2) ** 2 / (6 - 2) / ((lx - lx.mean()) ** 2).sum())
+    assert f"the loading's steps grow as N^0.50 (+- {error:.2f}) and its simulated time as N^0.25 (+- {error:.2f})" in lines[-1]
+    assert "a loading's work grows as N^1.50" in lines[-1]
