@@ -313,7 +313,8 @@ def first_compression_against_n(df: pd.DataFrame, results: Path, paper_phi: tupl
         paired(("stage", mass), ("stage", default), f"cell mass {mass:g} against {default:g}, the samples' own stages (the same seed and gel)")
         paired(("rerun", mass), ("rerun", default), f"cell mass {mass:g} against {default:g}, both rerun from the same P = 0 state")
         paired(("rerun", mass), ("stage", default), f"cell mass {mass:g}, rerun from the P = 0 state, against the default's own stage")
-    paired(("rerun", default), ("stage", default), "the default cell's rerun against the sample's own stage (the compression's chaos, and any change of the code since the stage ran)")
+    paired(("rerun", default), ("stage", default),
+           "the default cell's rerun against the sample's own stage (the compression's chaos, and any change of the code since the stage ran)")
     figure = []
     if out is not None:
         first_compression_figure(t, default, paper_phi, out / "first_compression_vs_n.png")

@@ -82,7 +82,8 @@ def test_first_compressions_are_grouped_by_n_and_cell_and_the_reruns_paired_by_s
     assert "- N = 400: cell mass 0.01 against 1, the samples' own stages (the same seed and gel): -0.0200 (1 sample)" in lines
     assert "- N = 400: cell mass 0.01 against 1, both rerun from the same P = 0 state: -0.0180 (1 sample)" in lines
     assert "- N = 400: cell mass 0.01, rerun from the P = 0 state, against the default's own stage: -0.0200 (1 sample)" in lines
-    assert "- N = 400: the default cell's rerun against the sample's own stage (the compression's chaos, and any change of the code since the stage ran): -0.0020 (1 sample)" in lines
+    assert ("- N = 400: the default cell's rerun against the sample's own stage (the compression's chaos, and any change of the "
+            "code since the stage ran): -0.0020 (1 sample)") in lines
     # the gel rerun with both cells, its row: each cell's Phi and peaks, and the light cell's Phi less the default's
     assert lines[-3] == "| 400 | 21 | 0.5300 | 4.0 / 4.0 | 0.5480 | 21.0 / 2.0 | -0.0180 |"
     assert lines[-1] == "![Phi(0.01) against N](first_compression_vs_n.png)" and (tmp_path / "first_compression_vs_n.png").is_file()
