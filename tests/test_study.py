@@ -233,6 +233,7 @@ def test_a_stage_that_cannot_equilibrate_stops_the_study_with_its_reason_on_reco
         Study(row, tmp_path, log=lambda *a: None).run()
     failure = json.loads((tmp_path / "failure.json").read_text())
     assert failure["stage"] == "00-load-p0.01" and "not reached" in failure["message"]
+    assert "the last saved state is none (the study's first stage" in failure["message"]  # type 1 starts from the fluid
     assert not (tmp_path / "summary.csv").exists()  # nothing counted as done
     O.reset()
 

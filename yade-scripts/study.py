@@ -441,7 +441,9 @@ class Study:
         os.replace(tmp, self.progress_file)
 
     def _last_saved(self, stage: Stage) -> str:
-        return f"the pause of {stage.name}" if self.pause_file(stage.name).is_file() else str(stage.parent)
+        if self.pause_file(stage.name).is_file():
+            return f"the pause of {stage.name}"
+        return str(stage.parent) if stage.parent else "none (the study's first stage: it starts again from its beginning)"
 
     def _summary_row(self, stage, res, steps, sim_time, wall) -> dict:
         c = compression.the_controller()
