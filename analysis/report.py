@@ -154,11 +154,12 @@ def provenance(df: pd.DataFrame) -> str:
 
 
 def not_started(results: Path) -> list[str]:
-    """The rows of each table under yade-scripts/tables with neither a finished stage nor one under way yet."""
+    """The rows of each table under yade-scripts/tables with no finished stage, none under way and none failed yet."""
     lines = []
     for table in sorted(numerics.TABLES.glob("*.table")):
         rows = [r.description for r in numerics.check_table(table)]
-        missing = [d for d in rows if not any((Path(results) / table.stem / d / f).is_file() for f in ("summary.csv", "progress.json"))]
+        missing = [d for d in rows
+                   if not any((Path(results) / table.stem / d / f).is_file() for f in ("summary.csv", "progress.json", "failure.json"))]
         if missing:
             lines.append(f"- {table.stem} ({len(rows) - len(missing)} of {len(rows)} started): {', '.join(missing)}")
     return lines or ["- none"]

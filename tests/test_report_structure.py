@@ -87,7 +87,7 @@ def test_a_failed_stage_is_listed_with_its_message(tmp_path):
     # the numerical studies stay out of the comparison with the paper
     assert "| type 1 (P* = 0.01) | no | 1400 | 1 | 0.785 (one sample) |" in text and "| type 1 (P* = 0.01) | no | 200 |" not in text
     assert "| extremes | kappa1e3 |" in text  # but not out of the provenance
-    assert "- extremes (1 of 7 started): kappa1e7, eN0.9, " in text  # the table's rows that have not run
+    assert "- extremes (2 of 7 started): eN0.9, " in text  # the table's rows that have not run (kappa1e7 did, and failed)
     assert "stopped at 00-load-p0.01" in text  # the extreme cases' table says what happened
 
 
