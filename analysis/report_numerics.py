@@ -230,14 +230,10 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
 
 
 def power_law(x, y) -> tuple[float, float]:
-    """The exponent b of y = c x^b fitted by least squares to (ln x, ln y), and its standard error (0 for an exact fit)."""
-    lx, ly = np.log(np.asarray(x, dtype=float)), np.log(np.asarray(y, dtype=float))
-    design = np.column_stack([lx, np.ones_like(lx)])
-    coef, *_ = np.linalg.lstsq(design, ly, rcond=None)
-    resid = ly - design @ coef
-    dof = max(1, len(lx) - 2)
-    cov = (resid @ resid / dof) * np.linalg.inv(design.T @ design)
-    return float(coef[0]), float(math.sqrt(cov[0, 0]))
+    """The exponent b of y = c x^b fitted by least squares to (ln x, ln y), and its standard error (0 for an exact fit;
+    three points at least)."""
+    (b, _), cov = np.polyfit(np.log(np.asarray(x, dtype=float)), np.log(np.asarray(y, dtype=float)), 1, cov=True)
+    return float(b), float(math.sqrt(cov[0, 0]))
 
 
 def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:

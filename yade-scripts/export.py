@@ -29,6 +29,8 @@ import os
 import numpy as np
 from yade import O
 
+import measure
+
 
 def _wrap(x, length):
     return x - np.floor(x / length) * length
@@ -52,6 +54,7 @@ def collect(meta: dict | None = None) -> dict:
         rows.append((i.id1, i.id2, *(x2 - x1)[:2], n[0], n[1], p.gap, p.fnElastic, p.fnAdhesive, p.fnViscous, p.ft, p.rollingMoment,
                      p.isSliding, p.isRolling, p.isContact, p.ftViscous, p.rollingViscous, p.gapRate))
     r = np.array(rows, dtype=float).reshape(-1, 18)
+    force, moment = measure.net_loads([b.id for b in bodies])
     grad = O.cell.velGrad
     fluct = [b.state.vel - grad * b.state.pos for b in bodies]  # unwrapped positions, as YADE's affine field
     return dict(
@@ -62,8 +65,8 @@ def collect(meta: dict | None = None) -> dict:
         vel_fluctuation=np.array([[u[0], u[1]] for u in fluct]).reshape(-1, 2),
         radius=np.array([b.shape.radius for b in bodies]),
         spin=np.array([b.state.angVel[2] for b in bodies]),
-        force=np.array([list(O.forces.f(b.id))[:2] for b in bodies]).reshape(-1, 2),
-        moment=np.array([O.forces.t(b.id)[2] for b in bodies]),
+        force=force,
+        moment=moment,
         ids=np.array([[index[int(a)], index[int(b)]] for a, b in r[:, :2]], dtype=np.int64).reshape(-1, 2),
         branch=r[:, 2:4],
         normal=r[:, 4:6],

@@ -76,12 +76,16 @@ def stop_free_spins() -> int:
     return stopped
 
 
+def net_loads(ids) -> tuple[np.ndarray, np.ndarray]:
+    """The net in-plane forces (N, 2) and moments about z (N,) of the last step on the bodies `ids`."""
+    container = O.forces  # a new wrapper at every access of O.forces: once, not twice per disk
+    forces = np.array([(f[0], f[1]) for f in map(container.f, ids)]).reshape(-1, 2)
+    return forces, np.array([container.t(i)[2] for i in ids])
+
+
 def current_residuals(pressure: float, f0: float) -> Residuals:
     """The four equilibrium residuals of section II D 1 at the 2D pressure `pressure`."""
-    container = O.forces  # a new wrapper at every access of O.forces: once, not twice per disk
-    ids = [b.id for b in disks()]
-    forces = np.array([(f[0], f[1]) for f in map(container.f, ids)])
-    moments = np.array([container.t(i)[2] for i in ids])
+    forces, moments = net_loads([b.id for b in disks()])
     s = scene.stress_2d()
     return residuals(forces, moments, (s[0][0], s[1][1]), pressure, kinetic_energy_per_grain(), f0)
 
