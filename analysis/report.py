@@ -204,11 +204,12 @@ def rate_cell(r) -> str:
 
 
 def started_from(r) -> str:
-    """Where a stage started: its parent's checkpoint, or its parent's state file rebuilt (yade-scripts/restore.py)."""
+    """Where a stage started: its parent's checkpoint, or its parent's state file rebuilt (yade-scripts/restore.py),
+    and whether it went on from a pause rebuilt from the pause's state file."""
     parent = r.get("parent")
-    if pd.isna(parent) or parent == "":
-        return "the fluid"
-    return f"{parent}, rebuilt from its state file" if r.get("start") == "state file" else str(parent)
+    origin = "the fluid" if pd.isna(parent) or parent == "" else str(parent)
+    return {"state file": f"{origin}, rebuilt from its state file",
+            "pause state file": f"{origin}, resumed from a pause rebuilt from its state file"}.get(r.get("start"), origin)
 
 
 def figure_phi(df: pd.DataFrame, out: Path) -> str:

@@ -2,6 +2,7 @@
 import json
 import subprocess
 
+import numpy as np
 import pytest
 from yade import O
 
@@ -87,6 +88,91 @@ def test_a_paused_type2_aggregation_resumes_on_the_same_trajectory(tmp_path):
     assert arrays(tmp_path / "a", "prep-aggregated")["pos"].shape[0] == 30
 
 
+def _paused(folder, row, pauses=1):
+    """The study stopped at its pauses-th pause (the wall-time budget spent at once), as a new process would find it."""
+    for _ in range(pauses):
+        with pytest.raises(pause.Paused, match="paused at iteration"):
+            Study(row, folder, log=lambda *a: None).run(deadline=0.0)
+        O.reset()
+    return folder
+
+
+def _motion(steps):
+    """The cell lengths, the disks' positions and velocity fluctuations after `steps` more steps."""
+    import export
+    for _ in range(steps):
+        O.step()
+    a = export.collect()
+    return a["cell"], a["pos"], a["vel_fluctuation"]
+
+
+def test_a_pause_rebuilt_from_its_state_file_goes_on_as_its_checkpoint(tmp_path):
+    """From the pause's state file (another machine), the rebuilt scene moves as the one from the pause's checkpoint:
+    the cell with its strain rate, the controller and the viscosities as the stage set them, the contacts with their
+    memory; the same motion to within the rounding of sums taken in another order."""
+    import restore
+    row = paused_row()
+    folder = _paused(tmp_path, row, pauses=8)  # 24 T0 into the compression from the fluid: a network has formed
+    record = pause.load(folder / "checkpoints" / "00-load-p0.01.pause.yade.gz")
+    real = [i for i in O.interactions if i.isReal]
+    assert len(real) > 10 and min(max(abs(getattr(i.phys, k)) for i in real) for k in ("ft", "rollingMoment")) > 1e-3
+    rate, dt = O.cell.velGrad[0, 0], O.dt
+    settings = restore.scene_settings()
+    steps = 200
+    cell_a, pos_a, vel_a = _motion(steps)
+    meta = restore.scene_from_state(folder / "pauses" / "00-load-p0.01.npz", row.law, row.loading)
+    assert meta["pause"]["loop"] == record["loop"] and meta["restored"]["new"] == meta["restored"]["gone"] == 0
+    rebuilt = restore.scene_settings()
+    assert {k: rebuilt[k] for k in ("vel_grad", "controller", "material")} == {k: settings[k] for k in ("vel_grad", "controller", "material")}
+    assert settings["material"]["zetaT"] == 0 and not settings["controller"]["dead"]  # the paper's law, the cell moving
+    cell_b, pos_b, vel_b = _motion(steps)
+    d = pos_b - pos_a
+    d -= cell_a * np.round(d / cell_a)
+    # the compression under way: a cell restarted at rest would be off by its strain over these steps, 1e-5
+    tol = 1e-9
+    assert abs(rate) * steps * dt > 1e3 * tol
+    assert np.abs(cell_b / cell_a - 1).max() < tol
+    assert np.abs(d).max() < tol * cell_a.max()
+    assert np.abs(vel_b - vel_a).max() < 1e-6 * np.abs(vel_a).max()
+
+
+def test_a_study_without_its_pause_checkpoint_resumes_from_the_pause_state_file(went_on, tmp_path):
+    """Stopped at a pause and moved to another machine (no checkpoints): the stage goes on from its pause's state
+    file, counting its steps and time on, and the study ends as the one that went on, equilibrated; the summary says
+    where the stage went on from."""
+    import csv
+    import shutil
+
+    out, names, _ = went_on
+    folder = _paused(tmp_path / "moved", paused_row())
+    paused = json.loads((folder / "progress.json").read_text())
+    shutil.rmtree(folder / "checkpoints")
+    log = []
+    Study(paused_row(), folder, log=log.append).run()
+    assert any("no checkpoint" in line and "the pause rebuilt from its state file 00-load-p0.01.npz" in line for line in log), log
+    rows = {r["stage"]: r for r in csv.DictReader(open(folder / "summary.csv"))}
+    ref = {r["stage"]: r for r in csv.DictReader(open(out / "summary.csv"))}
+    assert list(rows) == names and all(r["equilibrated"] == "True" for r in rows.values())
+    first = rows[names[0]]
+    assert first["start"] == "pause state file" and rows[names[1]]["start"] == "checkpoint"
+    assert int(first["steps"]) > paused["steps"] and float(first["sim_time"]) > paused["sim_time"]
+    # another trajectory from the same state: the same stage, to well within a pressure step's density change
+    assert float(first["phi"]) == pytest.approx(float(ref[names[0]]["phi"]), abs=5e-3)
+    assert not list((folder / "pauses").glob("*.npz")) and not (folder / "progress.json").exists()
+
+
+def test_an_unreadable_pause_checkpoint_is_rebuilt_from_the_pause_state_file(tmp_path):
+    """A build that cannot read the pause's checkpoint (other plugin classes) goes on from its state file."""
+    row = paused_row("type2", 30, Loading(program="preparation", pause_interval=2.0, p0_time=5.0))
+    folder = _paused(tmp_path, row)
+    (folder / "checkpoints" / "prep-aggregated.pause.yade.gz").write_bytes(b"not a checkpoint")
+    log = []
+    Study(row, folder, log=log.append).run(until="prep-aggregated")
+    assert any("cannot resume from its pause" in line and "the pause rebuilt from its state file" in line for line in log), log
+    import measure
+    assert measure.cluster_count() == 1 and arrays(folder, "prep-aggregated")["pos"].shape[0] == 30
+
+
 def test_without_pauses_the_deadline_stops_between_stages(tmp_path):
     row = paused_row(loading=Loading(p_max=0.0134))
     Study(row, tmp_path, log=lambda *a: None).run(until="00-load-p0.01")
@@ -95,11 +181,11 @@ def test_without_pauses_the_deadline_stops_between_stages(tmp_path):
     assert len(Study(row, tmp_path).done()) == 2
 
 
-def test_an_unreadable_pause_is_a_clear_error(tmp_path):
+def test_an_unreadable_pause_without_state_file_is_a_clear_error(tmp_path):
     row = paused_row()
     (tmp_path / "checkpoints").mkdir()
     (tmp_path / "checkpoints" / "00-load-p0.01.pause.yade.gz").write_bytes(b"not a checkpoint")
-    with pytest.raises(StudyError, match="cannot resume from its pause .* remove it to run the stage again"):
+    with pytest.raises(StudyError, match="cannot resume from its pause .* no state file .* remove it to run the stage again"):
         Study(row, tmp_path, log=lambda *a: None).run()
 
 

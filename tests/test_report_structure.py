@@ -94,7 +94,8 @@ def test_a_failed_stage_is_listed_with_its_message(tmp_path):
 def test_a_stage_started_from_a_rebuilt_state_file_says_so(tmp_path):
     a = lattice_state(n_side=4)
     rows = [summary_row("00-load-p0.01", 0.01, 0.785), dict(summary_row("01-load-p0.01334", 0.01334, 0.786), parent="00-load-p0.01", start="state file"),
-            dict(summary_row("02-load-p0.01778", 0.01778, 0.787), parent="01-load-p0.01334", start="checkpoint")]
+            dict(summary_row("02-load-p0.01778", 0.01778, 0.787), parent="01-load-p0.01334", start="checkpoint"),
+            dict(summary_row("03-load-p0.02371", 0.02371, 0.788), parent="02-load-p0.01778", start="pause state file")]
     write_sample(tmp_path / "series" / "t1", ContactLaw(), Preparation(kind="type1"), rows, {"00-load-p0.01": a})
     (tmp_path / "report").mkdir()
     (tmp_path / "report" / "network_gone_00-load-p0.01.png").write_bytes(b"an earlier build's figure")
@@ -104,6 +105,8 @@ def test_a_stage_started_from_a_rebuilt_state_file_says_so(tmp_path):
     assert any(l.startswith("| 00-load-p0.01 |") and l.endswith("| the fluid |") for l in lines)
     assert any(l.startswith("| 01-load-p0.01334 |") and l.endswith("| 00-load-p0.01, rebuilt from its state file |") for l in lines)
     assert any(l.startswith("| 02-load-p0.01778 |") and l.endswith("| 01-load-p0.01334 |") for l in lines)
+    assert any(l.startswith("| 03-load-p0.02371 |") and l.endswith("| 02-load-p0.01778, resumed from a pause rebuilt from its state file |")
+               for l in lines)
 
 
 def test_the_force_distributions_show_one_case_the_papers_without_rr_never_pooled():

@@ -13,6 +13,11 @@ equilibrium check at or after each multiple.  A pause
      recorded with the run, like the time step;
   3. stops the run (Paused) if its wall-time budget is spent.
 
+The study (study.py) also writes each pause as an engine-free state file, pauses/<stage>.npz, which is
+committed: on another machine, or with a build that cannot read the checkpoint, the stage resumes from a
+scene rebuilt from it (restore.py), not on the same bits but in the same state; the record's step numbers
+then count in the new scene (`shifted`).
+
 When the stage ends, its pause is removed.  A stage that records its contact history (history_at) does not
 pause: the record lives in memory.
 """
@@ -33,6 +38,10 @@ class Paused(Exception):
 
 #: the tag of O.tags that holds a pause's record (JSON); empty outside a pause
 TAG = "pause"
+
+#: the keys of a record's loop state that hold step numbers (O.iter), not step counts: compression.run_checking's
+#: "start", compression.equilibrate's "quench_step"
+ITERATION_KEYS = ("start", "quench_step")
 
 
 class Pauses:
@@ -106,3 +115,12 @@ def load(checkpoint: Path) -> dict:
 def remove(checkpoint: Path) -> None:
     """Remove a stage's pause (once the stage has ended)."""
     checkpoint.unlink(missing_ok=True)
+
+
+def shifted(record: dict, d_iter: int, d_time: float) -> dict:
+    """The record of a pause for a scene whose step count and time run d_iter and d_time ahead of the paused
+    scene's (a scene rebuilt from the pause's state file counts anew): the loop's step numbers (ITERATION_KEYS)
+    and the study's start of the stage (iter0, time0) moved with them."""
+    loop = {k: (v + d_iter if k in ITERATION_KEYS else v) for k, v in record["loop"].items()}
+    study = dict(record["study"], iter0=record["study"]["iter0"] + d_iter, time0=record["study"]["time0"] + d_time)
+    return dict(record, loop=loop, study=study)

@@ -16,20 +16,27 @@ they are, whose affine part, L x with x unwrapped, then shows as a relative
 velocity of the pairs across the periodic boundary (a kick of about the force
 tolerance, which the stage's equilibration absorbs).  What is recomputed: the
 geometry of the interactions, their constants (Ip2), their flags.
-The rebuild takes one step with the integrator off (the forces are computed, no
-disk moves), after which the memory is written back.  It is not bitwise the YADE
-checkpoint (the geometry's previous normals start at rest, the cell's strain rate
-at zero, O.iter and O.time anew), so the stage after it follows another trajectory
-than the one after the checkpoint would; tests/test_study.py checks that the
-rebuilt state is the same equilibrium.
+The rebuild takes one step with every disk held at rest (the forces are computed,
+no disk moves), after which the memory is written back.  It is not bitwise the YADE
+checkpoint (the geometry's previous normals start at rest, O.iter and O.time anew),
+so the stage after it follows another trajectory than the one after the checkpoint
+would; tests/test_study.py checks that the rebuilt state is the same equilibrium.
+
+A stage's state file is an equilibrium: its cell restarts at rest.  A pause's state
+file (study.py) is taken in the middle of a stage, and carries what the stage has set
+in the scene (`scene_settings`: the cell's velocity gradient, the controller's goal,
+rate limit and mass, the material's adhesion and viscosities); the rebuild puts them
+back, the cell moving as it was (tests/test_pause.py: the rebuilt pause follows the
+trajectory of the checkpoint's to within rounding for a while).
 """
 from __future__ import annotations
 
 import json
 
 import numpy as np
-from yade import O, Vector3
+from yade import Matrix3, O, Vector3
 
+import compression
 import preparation
 from params import ContactLaw, Loading
 
@@ -55,26 +62,55 @@ def read(path) -> tuple[dict, dict]:
     return arrays, meta
 
 
+#: the attributes of the material and of the cell controller that a stage sets (compression.set_pressure,
+#: set_viscosity, study.set_adhesion) and scene_settings records
+MATERIAL_SETTINGS = ("f0", "zetaT", "zetaR", "kr")
+CONTROLLER_SETTINGS = ("goal", "maxStrainRate", "mass", "dead")
+
+
+def scene_settings() -> dict:
+    """What the current stage has set in the scene besides its disks and contacts, in plain values:
+    the cell's velocity gradient, the controller's and the material's settings, the step count and time."""
+    c, mat = compression.the_controller(), O.materials[0]
+    plain = lambda v: [float(x) for x in v] if hasattr(v, "__len__") else v  # noqa: E731
+    return dict(iter=O.iter, time=O.time, vel_grad=[[float(O.cell.velGrad[i, j]) for j in range(3)] for i in range(3)],
+                controller={k: plain(getattr(c, k)) for k in CONTROLLER_SETTINGS},
+                material={k: float(getattr(mat, k)) for k in MATERIAL_SETTINGS})
+
+
 def scene_from_state(path, law: ContactLaw, loading: Loading) -> dict:
     """Replace the current scene by the one saved in state file `path`, with the engines of
-    the study (law, loading); returns the state's meta data."""
+    the study (law, loading), and the settings of scene_settings where the file carries them
+    (a pause's); returns the state's meta data."""
     s, meta = read(path)
+    settings = meta.get("scene")
     mat = preparation.disk_scene(law, loading, (*s["cell"], s["out_of_plane"]), s["pos"], s["radius"])
     f0 = meta.get("stage", {}).get("f0")
     if f0 is not None:
         mat.f0 = float(f0)  # before the first step: Ip2 takes it from the material
-    for b, (vx, vy), w in zip(O.bodies, s.get("vel_fluctuation", s["vel"]), s["spin"]):
-        b.state.vel = Vector3(float(vx), float(vy), 0)
-        b.state.angVel = Vector3(0, 0, float(w))
+    for name, value in (settings or {}).get("material", {}).items():
+        setattr(mat, name, value)
+    grad = Matrix3(*(x for row in settings["vel_grad"] for x in row)) if settings else Matrix3.Zero
 
-    newton = next(e for e in O.engines if e.label == "newton")
-    newton.dead = True
-    O.step()  # detection, geometry and forces at rest
-    newton.dead = False
-    # Newton syncs YADE's force container, which empties its per-thread buffers; it did not
-    # run, and without this sync the next step would add this step's forces to its own
-    O.forces.f(0, True)
+    # one step with every disk held at rest: detection, geometry and forces; Newton, which applies a
+    # velocity gradient set from Python (Cell.velGrad is deferred to Cell.nextVelGrad), takes the saved one
+    # without a jump (prevVelGrad the same) and without moving a disk, so that the cell deforms with the
+    # disks from the next step on
+    blocked = [b.state.blockedDOFs for b in O.bodies]
+    for b in O.bodies:
+        b.state.blockedDOFs = "xyzXYZ"
+    O.cell.velGrad = grad
+    next(e for e in O.engines if e.label == "newton").prevVelGrad = grad
+    O.step()
+    for b, dofs, (vx, vy), w in zip(O.bodies, blocked, s.get("vel_fluctuation", s["vel"]), s["spin"]):
+        b.state.blockedDOFs = dofs
+        b.state.vel = Vector3(float(vx), float(vy), 0) + grad * b.state.pos  # YADE's affine field at the disk's position
+        b.state.angVel = Vector3(0, 0, float(w))
     meta["restored"] = _write_memory(s, path)
+    if settings:
+        c = compression.the_controller()
+        for name, value in settings["controller"].items():
+            setattr(c, name, tuple(value) if isinstance(value, list) else value)
     return meta
 
 

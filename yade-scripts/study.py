@@ -13,8 +13,10 @@ planned stages, so that a report can tell missing ones) and, after a stage that
 failed (diverged, or not equilibrated within its time), failure.json with the
 message (removed once that stage succeeds), and, while a stage with pauses
 (Loading.pause_interval > 0, pause.py) runs, its last pause,
-checkpoints/<stage>.pause.yade.gz, and progress.json (the stage, its steps and
-time so far, as of that pause), both removed when the stage ends.
+checkpoints/<stage>.pause.yade.gz, the same pause as a state file with the
+pause's record and the stage's settings in its meta data, pauses/<stage>.npz
+(committed), and progress.json (the stage, its steps and time so far, as of that
+pause), all removed when the stage ends.
 A stage is done when its summary row exists.  Every stage, resumed or not, starts
 by loading its parent's checkpoint, so an interrupted and resumed study takes the
 same steps as an uninterrupted one (bitwise on one thread); a stage that paused
@@ -23,6 +25,8 @@ is missing (another machine: checkpoints are not committed) or unreadable (a bui
 whose plugin classes differ), the parent's state file is rebuilt into a scene
 instead (restore.py): the same equilibrium, not the same bits, so the stage then
 follows another trajectory; its summary row says where it started (`start`).
+A pause whose checkpoint is missing or unreadable is rebuilt likewise from its
+state file (`start` is then "pause state file").
 
 Pressures: `pressure` is reduced, a P / F0 (force unit a K_N / kappa without
 adhesion), compression positive; the summary also gives P* and P / K_N.
@@ -305,6 +309,9 @@ class Study:
     def pause_file(self, name: str) -> Path:
         return self.out / "checkpoints" / f"{name}.pause.yade.gz"
 
+    def pause_state(self, name: str) -> Path:
+        return self.out / "pauses" / f"{name}.npz"
+
     def state_file(self, name: str) -> Path:
         return self.out / "states" / f"{name}.npz"
 
@@ -390,12 +397,8 @@ class Study:
     def _run_stage(self, stage: Stage, deadline: float = math.inf) -> None:
         self.log(f"{self.row.description}: stage {stage.name} (from {stage.parent or 'the initial fluid'})")
         pause_file = self.pause_file(stage.name)
-        if pause_file.is_file():
-            try:
-                record = pause.load(pause_file)
-            except (RuntimeError, KeyError, ValueError) as e:
-                raise StudyError(f"stage {stage.name}: cannot resume from its pause {pause_file} ({e}): remove it to run the "
-                                 f"stage again from {stage.parent or 'the start'}") from None
+        record = self._resume_pause(stage)
+        if record is not None:
             start, iter0, time0, wall_before = (record["study"][k] for k in ("start", "iter0", "time0", "wall_s"))
             resume = record["loop"]
             self.log(f"  resumed from its pause at iteration {O.iter} ({O.iter - iter0} steps, {wall_before:.0f} s in)")
@@ -406,7 +409,7 @@ class Study:
         compression.reset_stage_records()
         study_state = lambda: dict(start=start, iter0=iter0, time0=time0, wall_s=wall_before + time.time() - wall0)  # noqa: E731
         pauses = pause.Pauses(pause_file if self.row.loading.pause_interval > 0 else None, resume, deadline, study_state,
-                              saved=lambda record: self._write_progress(stage, record))
+                              saved=lambda record: self._paused(stage, record))
         try:
             res = stage.action(pauses)
         except compression.NotEquilibrated as e:
@@ -422,6 +425,7 @@ class Study:
         export.write(self.state_file(stage.name), meta=dict(parameters(self.row), stage=row))
         self._append(row)
         pause.remove(pause_file)
+        self.pause_state(stage.name).unlink(missing_ok=True)
         self.progress_file.unlink(missing_ok=True)
         self.log(f"  done in {wall:.0f} s, {row['steps']} steps: Phi = {row['phi']:.4f}, z = {row['z']:.3f}"
                  + (f", {pauses.count} pauses" if pauses.count else ""))
@@ -430,8 +434,44 @@ class Study:
     def progress_file(self) -> Path:
         return self.out / "progress.json"
 
+    def _resume_pause(self, stage: Stage) -> dict | None:
+        """The record of the stage's last pause, its scene loaded from the pause's checkpoint or, where that is
+        missing or unreadable, rebuilt from the pause's state file; None if the stage has no pause."""
+        checkpoint, state_file = self.pause_file(stage.name), self.pause_state(stage.name)
+        why = f"no checkpoint {checkpoint}"
+        if checkpoint.is_file():
+            try:
+                return pause.load(checkpoint)
+            except (RuntimeError, KeyError, ValueError) as e:
+                why = f"cannot resume from its pause {checkpoint} ({e})"
+                if not state_file.is_file():
+                    raise StudyError(f"stage {stage.name}: {why}, and no state file {state_file}: remove it to run the stage "
+                                     f"again from {stage.parent or 'the start'}") from None
+        if not state_file.is_file():
+            return None
+        try:
+            meta = restore.scene_from_state(state_file, self.row.law, self.row.loading)
+            record = meta["pause"]
+            settings = meta["scene"]
+        except (restore.RestoreError, KeyError) as e:
+            raise StudyError(f"stage {stage.name}: {why}, and its pause's state file {state_file} cannot be rebuilt ({e!r}): "
+                             f"remove it to run the stage again from {stage.parent or 'the start'}") from None
+        counts = meta["restored"]
+        self.log(f"  {why}: the pause rebuilt from its state file {state_file.name} ({counts['restored']} interactions restored, "
+                 f"{counts['new']} new, {counts['gone']} contacts gone)")
+        record = pause.shifted(record, O.iter - settings["iter"], O.time - settings["time"])
+        record["study"]["start"] = "pause state file"
+        return record
+
+    def _paused(self, stage: Stage, record: dict) -> None:
+        """A pause was saved: its state file (pauses/<stage>.npz) and progress.json (both committed; the report reads
+        progress.json)."""
+        self.pause_state(stage.name).parent.mkdir(exist_ok=True)
+        export.write(self.pause_state(stage.name), meta=dict(parameters(self.row), pause=record, scene=restore.scene_settings()))
+        self._write_progress(stage, record)
+
     def _write_progress(self, stage: Stage, record: dict) -> None:
-        """progress.json: the stage under way, as of its last pause (committed, unlike the pause: the report reads it)."""
+        """progress.json: the stage under way, as of its last pause."""
         study = record["study"]
         progress = dict(stage=stage.name, iter=O.iter, steps=O.iter - study["iter0"], sim_time=O.time - study["time0"],
                         wall_time_s=round(study["wall_s"], 1), phi=measure.solid_fraction(), loop=record["loop"]["what"],
@@ -441,7 +481,7 @@ class Study:
         os.replace(tmp, self.progress_file)
 
     def _last_saved(self, stage: Stage) -> str:
-        if self.pause_file(stage.name).is_file():
+        if self.pause_file(stage.name).is_file() or self.pause_state(stage.name).is_file():
             return f"the pause of {stage.name}"
         return str(stage.parent) if stage.parent else "none (the study's first stage: it starts again from its beginning)"
 
