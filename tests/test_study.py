@@ -229,8 +229,10 @@ def test_a_stage_that_cannot_equilibrate_stops_the_study_with_its_reason_on_reco
     import json
 
     row = Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3), Loading(p_max=0.018, max_stage_time=0.5), "short")
+    (tmp_path / "progress.json").write_text('{"stage": "00-load-p0.01"}')  # of an earlier attempt whose pause is lost
     with pytest.raises(StudyError, match="00-load-p0.01.*not reached after"):
         Study(row, tmp_path, log=lambda *a: None).run()
+    assert not (tmp_path / "progress.json").exists()  # the report does not show that attempt as under way
     failure = json.loads((tmp_path / "failure.json").read_text())
     assert failure["stage"] == "00-load-p0.01" and "not reached" in failure["message"]
     assert "the last saved state is none (the study's first stage" in failure["message"]  # type 1 starts from the fluid

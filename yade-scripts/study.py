@@ -405,6 +405,7 @@ class Study:
         else:
             start, resume = self._start_from(stage), None
             iter0, time0, wall_before = O.iter, O.time, 0.0
+            self.progress_file.unlink(missing_ok=True)  # an earlier attempt's, whose pause is gone: the stage starts anew
         wall0 = time.time()
         compression.reset_stage_records()
         study_state = lambda: dict(start=start, iter0=iter0, time0=time0, wall_s=wall_before + time.time() - wall0)  # noqa: E731
