@@ -136,6 +136,40 @@ def test_a_pause_rebuilt_from_its_state_file_goes_on_as_its_checkpoint(tmp_path)
     assert np.abs(vel_b - vel_a).max() < 1e-6 * np.abs(vel_a).max()
 
 
+def test_a_rebuilt_moving_cell_keeps_each_disk_in_its_periodic_image(tmp_path):
+    """YADE does not wrap centres into the cell.  A pair that is across the boundary in the rebuilt scene and not
+    in the original would see the images' shift one step further on (strain rate x L x dt) in a moving cell: the
+    state file keeps each disk's image, and the rebuild with it follows the original to rounding; without it not."""
+    import export
+    import preparation
+    import restore
+    from yade import Matrix3, Vector3
+    row = paused_row()
+    L = 12.0
+    preparation.disk_scene(row.law, row.loading, (L, L), [(11.6, 6.0), (0.36, 6.0), (6.0, 6.0)], [0.5, 0.5, 0.5])
+    O.bodies[1].state.pos += Vector3(L, 0, 0)  # touching disk 0 inside the cell's image next door, as YADE leaves it
+    grad = Matrix3(-0.02, 0, 0, 0, -0.01, 0, 0, 0, 0)
+    O.cell.velGrad = grad
+    for b in O.bodies:
+        b.state.vel = grad * b.state.pos
+    for _ in range(3):
+        O.step()
+    export.write(tmp_path / "s.npz", meta=dict(scene=restore.scene_settings()))
+    arrays = dict(np.load(tmp_path / "s.npz"))
+    assert arrays["image"].tolist() == [[0, 0], [1, 0], [0, 0]]
+    np.savez(tmp_path / "no-image.npz", **{k: v for k, v in arrays.items() if k != "image"})  # an older file
+    steps = 50
+    cell_a, pos_a, vel_a = _motion(steps)
+    for path, agree in (("s.npz", True), ("no-image.npz", False)):
+        restore.scene_from_state(tmp_path / path, row.law, row.loading)
+        cell_b, pos_b, vel_b = _motion(steps)
+        assert np.abs(cell_b / cell_a - 1).max() < 1e-14
+        d = pos_b - pos_a
+        d -= cell_a * np.round(d / cell_a)
+        off = np.abs(d).max()
+        assert off < 1e-12 if agree else off > 0.01 * 0.02 * L * O.dt, (path, off)  # 7.6e-6 without the images
+
+
 def test_a_study_without_its_pause_checkpoint_resumes_from_the_pause_state_file(went_on, tmp_path):
     """Stopped at a pause and moved to another machine (no checkpoints): the stage goes on from its pause's state
     file, counting its steps and time on, and the study ends as the one that went on, equilibrated; the summary says

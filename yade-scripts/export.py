@@ -6,6 +6,8 @@ positive in compression:
   cell            (2,)  L1, L2
   out_of_plane    ()    Lz of the YADE cell (for stress conversions)
   pos, vel        (N,2) disk centres (wrapped into the cell) and velocities
+  image           (N,2) int: the periodic image of each centre in YADE's scene, which does not wrap
+                        (there, pos + image * cell; restore.py needs it for a moving cell, absent in older files)
   vel_fluctuation (N,2) velocities minus the cell's affine field L x (x unwrapped; restore.py
                         needs it, absent in older files)
   radius, spin    (N,)  radii, angular velocities about z
@@ -61,6 +63,7 @@ def collect(meta: dict | None = None) -> dict:
         cell=cell,
         out_of_plane=np.array(h[2, 2]),
         pos=np.column_stack([_wrap(pos[:, 0], cell[0]), _wrap(pos[:, 1], cell[1])]) if len(pos) else pos.reshape(0, 2),
+        image=np.floor(pos / cell).astype(np.int32) if len(pos) else np.zeros((0, 2), dtype=np.int32),
         vel=np.array([[b.state.vel[0], b.state.vel[1]] for b in bodies]).reshape(-1, 2),
         vel_fluctuation=np.array([[u[0], u[1]] for u in fluct]).reshape(-1, 2),
         radius=np.array([b.shape.radius for b in bodies]),

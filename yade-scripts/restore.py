@@ -6,7 +6,8 @@ them).  The state files are committed: from one of them, `scene_from_state`
 rebuilds the same equilibrium on any machine and any build, so that a study
 carries on from its last committed stage.
 
-What is restored exactly: the cell, every disk (position, radius, velocity, spin),
+What is restored exactly: the cell, every disk (position, in the periodic image YADE
+had it in where the file says so, radius, velocity, spin),
 the memory of every contact (tangential force T, rolling moment Gamma_R and, in
 state files that carry it, the gap rate of the dashpot), the material, and the
 adhesion of the stage (F0 may have been switched off, section III E).  The cell
@@ -84,7 +85,10 @@ def scene_from_state(path, law: ContactLaw, loading: Loading) -> dict:
     (a pause's); returns the state's meta data."""
     s, meta = read(path)
     settings = meta.get("scene")
-    mat = preparation.disk_scene(law, loading, (*s["cell"], s["out_of_plane"]), s["pos"], s["radius"])
+    # the centres where YADE had them: a pair across the boundary in one scene and not in the other would see,
+    # in a moving cell, the shift of the images one step further on (the cell's strain rate times L times dt)
+    pos = s["pos"] + s["image"] * s["cell"] if "image" in s else s["pos"]
+    mat = preparation.disk_scene(law, loading, (*s["cell"], s["out_of_plane"]), pos, s["radius"])
     f0 = meta.get("stage", {}).get("f0")
     if f0 is not None:
         mat.f0 = float(f0)  # before the first step: Ip2 takes it from the material
