@@ -34,17 +34,14 @@ from yade import O
 import measure
 
 
-def _wrap(x, length):
-    return x - np.floor(x / length) * length
-
-
 def collect(meta: dict | None = None) -> dict:
     """The arrays of the current scene (every body is a disk in this study)."""
     h = np.array(O.cell.hSize)
     cell = np.array([h[0, 0], h[1, 1]])
     bodies = [b for b in O.bodies if b is not None]
     index = {b.id: k for k, b in enumerate(bodies)}
-    pos = np.array([[b.state.pos[0], b.state.pos[1]] for b in bodies])
+    pos = np.array([[b.state.pos[0], b.state.pos[1]] for b in bodies]).reshape(-1, 2)
+    image = np.floor(pos / cell)  # the periodic image of each centre: YADE does not wrap them into the cell
     rows = []
     for i in O.interactions:
         if not i.isReal:
@@ -62,8 +59,8 @@ def collect(meta: dict | None = None) -> dict:
     return dict(
         cell=cell,
         out_of_plane=np.array(h[2, 2]),
-        pos=np.column_stack([_wrap(pos[:, 0], cell[0]), _wrap(pos[:, 1], cell[1])]) if len(pos) else pos.reshape(0, 2),
-        image=np.floor(pos / cell).astype(np.int32) if len(pos) else np.zeros((0, 2), dtype=np.int32),
+        pos=pos - image * cell,
+        image=image.astype(np.int32),
         vel=np.array([[b.state.vel[0], b.state.vel[1]] for b in bodies]).reshape(-1, 2),
         vel_fluctuation=np.array([[u[0], u[1]] for u in fluct]).reshape(-1, 2),
         radius=np.array([b.shape.radius for b in bodies]),
