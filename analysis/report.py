@@ -464,7 +464,9 @@ def table_iii(df: pd.DataFrame) -> str:
 
 
 def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
-    """The sections that compare the samples with the paper (every study but the numerical ones)."""
+    """The sections that compare the samples with the paper (every study but the numerical ones).  A branch
+    (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools samples."""
+    every, df = df, df[df.source == ""]
     parts = ["## Table II: solid fraction at the lowest pressure", "",
               "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
               "standard deviation; deviation in units of the combined error bars.", "", table_ii(df), "",
@@ -479,7 +481,8 @@ def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
     parts += ["## 1/Phi against ln P* with Eq. 11 (Fig. 11)", "", f"![1/Phi]({inv})" if inv else "missing (no type 2 loading state yet)", "",
               "## Cohesionless cycle (section III A) and Eq. 8", "", *structure.cohesionless_cycle(df), "",
               *structure.table_eq8(df, paper), "",
-              "## Moist tamping (section III E)", "", *structure.moist_tamping(df, paper), "",
+              "## Moist tamping (section III E)", "", *structure.moist_tamping(every, paper), "",
+              "## Unloading from intermediate states (Fig. 13)", "", *structure.unloading_paths(every, out), "",
               "## Table IV: contact changes from P* = 0.177 to 0.237", "", *structure.table_iv(df, paper), ""]
     hist = structure.figure_history(df, out)
     parts += ["## Contact changes within that step (Fig. 28)", "",

@@ -205,14 +205,24 @@ def cohesionless_cycle(df: pd.DataFrame) -> list[str]:
     return lines or ["- missing (no cohesionless sample yet)"]
 
 
+def source_rows(df: pd.DataFrame, g: pd.DataFrame) -> pd.DataFrame:
+    """The stage rows of the sample that branch g shares its first stages with (Loading.branch_of), or none."""
+    source = g.source.iloc[0] if "source" in g else ""
+    if not source:
+        return df.iloc[:0]
+    return df[df.folder.map(lambda f: str(Path(f).resolve())) == source]
+
+
 def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
     """Section III E: F0 set to zero at the top pressure, then unloaded to P / K_N = 1e-5."""
     lines = []
     for sample, g in df[df.program == "moist_tamping"].groupby("sample"):
         tamp = g[g.branch == "tamp"]
         top = g[g.branch == "load"]
+        if top.empty:  # a branch: its loading is its source's
+            top = (src := source_rows(df, g))[src.branch == "load"]
         if tamp.empty or top.empty:
-            lines.append(f"- {sample}: missing (not tamped yet)")
+            lines.append(f"- {sample}: missing ({'its loading is missing' if top.empty else 'not tamped yet'})")
             continue
         ref = paper("Phi", f"cohesionless {'RR' if g.rr.iloc[0] else 'noRR'} P/K_N=1e-5")[0]
         text = (f"- {sample}: Phi_max {top.phi.max():.4f} at P* = {top.p_star.iloc[-1]:.4g}; F0 off: {tamp.phi.iloc[0]:.4f}; "
@@ -223,3 +233,58 @@ def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
             text += f"; contacts when F0 goes to zero: {c['maintained']} kept, {c['destroyed']} lost, {c['created']} created"
         lines.append(text)
     return lines or ["- missing (no moist-tamping sample yet)"]
+
+
+def unloading_paths(df: pd.DataFrame, out: Path) -> list[str]:
+    """Fig. 13 (section III E): Phi along unloadings from intermediate states of the consolidation curve (program
+    'reload'), against the direct curve; the paper: no density change below the consolidation pressure P_c*, and a
+    reloading that retraces the direct curve past it."""
+    lines, drawn = [], []
+    for sample, g in df[df.program == "reload"].groupby("sample"):
+        own_load = g[g.branch == "load"]
+        direct = own_load if len(own_load) else (src := source_rows(df, g))[src.branch.isin(["load", "unload"])]
+        by_stage = {r.stage: r for _, r in pd.concat([direct, g]).iterrows()}
+        paths = [(b, p) for b, p in g.groupby("branch", sort=True) if b.startswith("u")]
+        if direct.empty or not paths:
+            lines.append(f"- {sample}: missing ({'its loading is missing' if direct.empty else 'no unloading yet'})")
+            continue
+        for b, p in paths:
+            start = by_stage.get(p.parent.iloc[0])
+            if start is None:
+                continue
+            low = p.p_star.idxmin()
+            text = (f"- {sample}, path {b}: unloaded from P_c* = {start.p_star:.4g} (Phi {start.phi:.4f}) to "
+                    f"{p.p_star[low]:.4g}: Phi {p.phi[low]:.4f} ({p.phi[low] - start.phi:+.1e})")
+            up = p.loc[low:].iloc[1:]
+            again = up[(up.p_star / start.p_star - 1).abs() < 2e-3]
+            if len(again):
+                text += f"; reloaded to P_c*: {again.phi.iloc[0]:.4f} ({again.phi.iloc[0] - start.phi:+.1e})"
+                past = up[up.p_star > start.p_star * 1.002]
+                if len(past):
+                    last = past.iloc[-1]
+                    ref = direct[(direct.branch == "load") & ((direct.p_star / last.p_star - 1).abs() < 2e-3)]
+                    text += (f"; at P* = {last.p_star:.4g}: {last.phi:.4f}"
+                             + (f" against {ref.phi.iloc[0]:.4f} on the direct curve" if len(ref) else ""))
+            lines.append(text)
+        drawn.append((sample, direct, [(by_stage.get(p.parent.iloc[0]), p) for _, p in paths]))
+    if not drawn:
+        return lines or ["- missing (no sample with program 'reload' yet)"]
+    fig, axes = plt.subplots(1, len(drawn), figsize=(6.5 * len(drawn), 4.6), squeeze=False)
+    for ax, (sample, direct, paths) in zip(axes[0], drawn):
+        for branch, style, label in (("load", "k.-", "direct loading"), ("unload", "k.:", "unloading from the top")):
+            d = direct[direct.branch == branch]
+            if len(d):
+                ax.plot(d.p_star, d.phi, style, ms=4, lw=0.8, label=label)
+        for start, p in paths:
+            x, y = p.p_star.tolist(), p.phi.tolist()
+            if start is not None:
+                x, y = [start.p_star] + x, [start.phi] + y
+            ax.plot(x, y, "o-", ms=5, mfc="none", lw=1, label=f"path {p.branch.iloc[0]} (from P_c* = {x[0]:.3g})")
+        ax.set_xscale("log")
+        ax.set_xlabel("P* = a P / F0")
+        ax.set_ylabel("solid fraction Phi")
+        ax.set_title(f"{sample}: unloading and reloading (as Fig. 13)")
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    plotting.save(fig, out / "unloading_paths.png")
+    return ["![unloading paths](unloading_paths.png)", "", *lines]

@@ -1,7 +1,8 @@
 """The runs under results/: one folder per table row (yade-scripts/study.py writes them).
 
 Each sample folder holds parameters.json, summary.csv (one row per finished stage)
-and states/<stage>.npz.  `load_samples` gathers them into one pandas table, with
+and states/<stage>.npz; a branch (Loading.branch_of) holds only the stages it does
+not share with its source sample.  `load_samples` gathers them into one pandas table, with
 the parameters that tell the paper's cases apart (kind, RR or not).
 """
 from __future__ import annotations
@@ -38,8 +39,15 @@ def law_of(folder) -> dict:
     return parameters(folder)["law"]
 
 
+def source_of(folder, params: dict) -> str:
+    """The folder of the sample a branch shares its first stages with (Loading.branch_of, relative to the branch's parent
+    folder), resolved; "" for a sample that is no branch."""
+    branch_of = params["loading"].get("branch_of", "")
+    return str((Path(folder).parent / branch_of).resolve()) if branch_of else ""
+
+
 def load_samples(root) -> pd.DataFrame:
-    """Every stage row of every sample under root (results/<study>/<sample>/summary.csv)."""
+    """Every stage row of every sample under root (results/<study>/<sample>/summary.csv); `source`: see source_of."""
     frames = []
     for summary in sorted(Path(root).glob("*/*/summary.csv")):
         folder = summary.parent
@@ -49,6 +57,7 @@ def load_samples(root) -> pd.DataFrame:
             df[k] = v
         df["study"], df["sample"] = folder.parent.name, folder.name
         df["folder"] = str(folder)
+        df["source"] = source_of(folder, params)
         frames.append(df)
     if not frames:
         return pd.DataFrame()

@@ -17,9 +17,9 @@ def summary_row(stage, p, phi, branch="load", f0=1.0):
                 steps=1, sim_time=1.0, wall_time_s=1.0, iter=1, cell_l1=6.0, cell_l2=6.0, git="abc", yade="2025.2.0", threads=1)
 
 
-def write_sample(folder, law, prep, rows, states):
+def write_sample(folder, law, prep, rows, states, loading=Loading()):
     (folder / "states").mkdir(parents=True)
-    params = dict(description=folder.name, law=dataclasses.asdict(law), preparation=dataclasses.asdict(prep), loading=dataclasses.asdict(Loading()))
+    params = dict(description=folder.name, law=dataclasses.asdict(law), preparation=dataclasses.asdict(prep), loading=dataclasses.asdict(loading))
     (folder / "parameters.json").write_text(json.dumps(params))
     pd.DataFrame(rows).to_csv(folder / "summary.csv", index=False)
     for name, s in states.items():
@@ -70,6 +70,31 @@ def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one
     assert "| kappa | missing (its most accurate setting kappa1e6 has not run) |" in text
     # steps against N: the three samples loaded to P* = 1.334 (their parameters.json: the default numerics), 1, 2, 2 M steps
     assert "| 400 | 3 | 1.67 +- 0.58 |" in text
+
+
+def test_branches_are_read_with_their_source_and_kept_out_of_the_pooled_sections(tmp_path):
+    """Loading.branch_of: a moist tamping and an unloading path (Fig. 13) take their loading from their source sample,
+    show in their own sections, and are not pooled (the moduli, the consolidation figure, Table II's sample count)."""
+    law, prep = ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400, seed=1)
+    a = lattice_state(n_side=4)
+    load = [summary_row(f"{k:02d}-load-p{p:.4g}", p, phi) for k, (p, phi) in enumerate([(0.01, 0.50), (0.1, 0.60), (1.0, 0.70), (10, 0.78)])]
+    write_sample(tmp_path / "series" / "src", law, prep, load, {"03-load-p10": a})
+    tamp = [dict(summary_row("04-tamp-f0off", 1e-4, 0.7801, branch="tamp", f0=0.0), parent="03-load-p10"),
+            summary_row("05-tamp-p1e-05", 1e-5, 0.7795, branch="tamp", f0=0.0)]
+    write_sample(tmp_path / "series" / "tamp", law, prep, tamp, {"04-tamp-f0off": a},
+                 loading=Loading(program="moist_tamping", branch_of="src"))
+    path = [dict(summary_row("u0-00-p0.01", 0.01, 0.6003, branch="u0"), parent="01-load-p0.1"),
+            summary_row("u0-01-p0.1", 0.1, 0.6004, branch="u0"), summary_row("u0-02-p1", 1.0, 0.6990, branch="u0")]
+    write_sample(tmp_path / "other" / "reload", law, prep, path, {}, loading=Loading(program="reload", unload_from=(0.1,), branch_of="../series/src"))
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    assert ("- tamp: Phi_max 0.7800 at P* = 10; F0 off: 0.7801; last (05-tamp-p1e-05): 0.7795; cohesionless Table II value 0.805; "
+            "contacts when F0 goes to zero: ") in text
+    assert ("- reload, path u0: unloaded from P_c* = 0.1 (Phi 0.6000) to 0.01: Phi 0.6003 (+3.0e-04); reloaded to P_c*: 0.6004 "
+            "(+4.0e-04); at P* = 1: 0.6990 against 0.7000 on the direct curve") in text
+    assert (tmp_path / "report" / "unloading_paths.png").is_file()
+    assert "| type 2 (P* = 0.01) | yes | 400 | 1 | 0.500 (one sample) |" in text  # the branches have no 00-load row anyway
+    # the moduli and the geometry tables list the source's state, not the branch's (which exists: F0 off)
+    assert "| src | 03-load-p10 | P* = 10 |" in text and "| tamp | 04-tamp-f0off |" not in text
 
 
 def test_a_failed_stage_is_listed_with_its_message(tmp_path):

@@ -135,6 +135,61 @@ def test_moist_tamping_removes_adhesion_and_unloads_without_cohesion(tmp_path):
     assert all(i.phys.f0 == 0 for i in O.interactions if i.isReal) and O.materials[0].f0 == 0
 
 
+def reload_row(description, **loading):
+    """The tiny sample unloaded from P* = 0.0133 to 0.01 and reloaded to 0.0178 (Fig. 13's path 5, at toy size)."""
+    return Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3),
+               Loading(p_max=0.018, program="reload", unload_from=(0.01334,), **loading), description)
+
+
+def test_a_branch_reads_the_shared_stages_from_its_sample_and_runs_the_same_others(reference, tmp_path):
+    """Loading.branch_of: the reload program's loading is the tiny consolidation's, read from its folder; the branch's
+    own stages are bitwise those of the whole reload program run in one folder (each stage starts from its parent's
+    checkpoint, wherever it is)."""
+    import csv
+    import json
+
+    out, names = reference
+    whole, branch = tmp_path / "whole", tmp_path / "branch"
+    Study(reload_row("whole"), whole, log=lambda *a: None).run()
+    O.reset()
+    Study(reload_row("branch", branch_of=str(out)), branch, log=lambda *a: None).run()
+    O.reset()
+    own = ["u0-00-p0.01", "u0-01-p0.01334", "u0-02-p0.01778"]
+    assert [r["stage"] for r in csv.DictReader(open(whole / "summary.csv"))] == names[:3] + own
+    rows = list(csv.DictReader(open(branch / "summary.csv")))
+    assert [r["stage"] for r in rows] == own and rows[0]["parent"] == "01-load-p0.01334"
+    plan = json.loads((branch / "stages.json").read_text())
+    assert [p["stage"] for p in plan] == own and plan[0]["parent_from"] == str(out) and "parent_from" not in plan[1]
+    assert sorted(p.name for p in (branch / "states").glob("*.npz")) == sorted(f"{s}.npz" for s in own)
+    assert_same_states(whole, branch, own)
+    # Fig. 13: unloaded below its consolidation pressure, the sample keeps its density; reloaded past it, it compacts
+    phi = {r["stage"]: float(r["phi"]) for r in csv.DictReader(open(whole / "summary.csv"))}
+    assert phi["u0-00-p0.01"] >= phi["01-load-p0.01334"] - 2e-3 and phi["u0-02-p0.01778"] >= phi["u0-01-p0.01334"]
+
+
+def test_a_branch_of_no_sample_other_parameters_or_unfinished_stages_is_refused_before_running(reference, tmp_path):
+    import shutil
+
+    out, _ = reference
+    with pytest.raises(StudyError, match="no sample there"):
+        Study(reload_row("b", branch_of="nowhere"), tmp_path / "b1").run()
+    other = Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=4),
+                Loading(p_max=0.018, program="reload", unload_from=(0.01334,), branch_of=str(out)), "b")
+    with pytest.raises(StudyError, match=r"other parameters than this row \(preparation.seed\)"):
+        Study(other, tmp_path / "b2").run()
+    short = tmp_path / "short"  # the consolidation stopped before the end of its loading
+    short.mkdir()
+    for f in ("parameters.json", "stages.json"):
+        shutil.copy(out / f, short / f)
+    lines = (out / "summary.csv").read_text().splitlines(keepends=True)
+    (short / "summary.csv").write_text("".join(lines[:3]))  # 00 and 01 done, 02 not
+    with pytest.raises(StudyError, match=r"not all done there \(1 missing, from 02-load-p0.01778\): run that sample up to 02"):
+        Study(reload_row("b", branch_of=str(short)), tmp_path / "b3").run()
+    with pytest.raises(StudyError, match="read from the sample this one branches from"):
+        Study(reload_row("b", branch_of=str(out)), tmp_path / "b4").run(until="01-load-p0.01334")
+    assert not any((tmp_path / f"b{k}").exists() for k in range(1, 5))
+
+
 def test_equilibrated_states_satisfy_the_virial_and_eq13(reference):
     """Eq. 2: the pressure computed from the saved contact forces is the imposed one; Eq. 13 within 15%."""
     import forces

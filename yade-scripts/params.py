@@ -202,6 +202,18 @@ class Loading:
     p_factor        pressure ratio of two successive steps (10^(1/8)).
     unload_from     reload only: pressures (on the loading ladder) where branches start.
     tamped_pressure moist_tamping only: the final P / K_N of the unloading.
+    branch_of       a sample whose stages this one shares, or "" for none: the stages
+                      of this program that are also stages of that sample's (the same
+                      name after the same parent: the loading of a moist_tamping or a
+                      reload program and of a consolidation one) are read from its
+                      folder, not run again, and must all be done there; only the
+                      stages after them run in this row's folder.  Its parameters must
+                      be this row's but for those of the stages that follow (program,
+                      p_max, unload_from, tamped_pressure, pause_interval,
+                      max_stage_time; study.BRANCH_FREE).
+                      A folder, relative to the parent of this row's
+                      (results/<table>/): a sample of the same table ('t2RR-s1'), of
+                      another ('../series-n1400/t2RR-s1'), or absolute.
     i_a             inertia parameter I_a = eps_dot_max T0 (Eqs. 4-5), with a P in
                     place of F0 without adhesion (section II D 2).
     dt_safety       safety factor c of the time step dt = c sqrt(m_min / K_max).
@@ -288,6 +300,7 @@ class Loading:
     p_factor: float = P_FACTOR
     unload_from: tuple = ()
     tamped_pressure: float = 1e-5
+    branch_of: str = ""
     i_a: float = 0.05
     dt_safety: float = DT_SAFETY
     cell_mass: float = 1.0
@@ -318,6 +331,7 @@ class Loading:
                f"unload_from must be a tuple of pressures > 0, got {self.unload_from!r}")
         object.__setattr__(self, "unload_from", tuple(self.unload_from))
         _check(self.tamped_pressure > 0, f"tamped_pressure must be > 0, got {self.tamped_pressure}")
+        _check(isinstance(self.branch_of, str), f"branch_of must be a folder name (a string), got {self.branch_of!r}")
         _check(0 < self.i_a <= 1, f"i_a must be in (0, 1], got {self.i_a}")
         _check(0 < self.dt_safety <= 0.3, f"dt_safety must be in (0, 0.3] (the guard's limit), got {self.dt_safety}")
         _check(self.cell_mass > 0, f"cell_mass must be > 0, got {self.cell_mass}")

@@ -27,6 +27,9 @@ instead (restore.py): the same equilibrium, not the same bits, so the stage then
 follows another trajectory; its summary row says where it started (`start`).
 A pause whose checkpoint is missing or unreadable is rebuilt likewise from its
 state file (`start` is then "pause state file").
+A branch (Loading.branch_of) reads the stages it shares with another sample from
+that sample's folder and runs only the others: its summary and stages.json hold
+these alone, and its first stage starts from the other sample's state.
 
 Pressures: `pressure` is reduced, a P / F0 (force unit a K_N / kappa without
 adhesion), compression positive; the summary also gives P* and P / K_N.
@@ -82,6 +85,12 @@ class Stage:
     parent: str | None
     branch: str  # prep, load, unload, tamp, reload
     action: Callable[[pause.Pauses], object]  # returns the final Residuals, or None when the stage has no equilibrium
+
+
+#: the loading parameters that only the stages after a branch point use (p_max: where the loading stops; the shared
+#: stages are the same name, pressure included, after the same parent): a branch (Loading.branch_of) may differ from
+#: the sample it shares its first stages with in these alone
+BRANCH_FREE = ("program", "p_max", "unload_from", "tamped_pressure", "branch_of", "pause_interval", "max_stage_time")
 
 
 class StudyError(RuntimeError):
@@ -298,13 +307,18 @@ class Study:
         self.stages = stages(row, self.out)
         self.by_name = {s.name: s for s in self.stages}
         self.summary = self.out / "summary.csv"
+        self.source = self.out.parent / row.loading.branch_of if row.loading.branch_of else None
+        self.borrowed: set[str] = set()  # the stages read from self.source (_borrow)
         git_revision()  # read now, when this process's code is imported
         if plugin_build().endswith("+stale"):
             log(f"WARNING: the plugin compiled into this YADE ({plugin_build()}) was built from other sources than "
                 f"{ROOT / 'custom-law-cpp'}: run `make yade`; the summary records the plugin's build revision")
 
+    def _folder(self, name: str) -> Path:
+        return self.source if name in self.borrowed else self.out
+
     def checkpoint(self, name: str) -> Path:
-        return self.out / "checkpoints" / f"{name}.yade.gz"
+        return self._folder(name) / "checkpoints" / f"{name}.yade.gz"
 
     def pause_file(self, name: str) -> Path:
         return self.out / "checkpoints" / f"{name}.pause.yade.gz"
@@ -313,14 +327,53 @@ class Study:
         return self.out / "pauses" / f"{name}.npz"
 
     def state_file(self, name: str) -> Path:
-        return self.out / "states" / f"{name}.npz"
+        return self._folder(name) / "states" / f"{name}.npz"
 
-    def done(self) -> dict:
-        """{stage: summary row} of the stages already done."""
-        if not self.summary.is_file():
+    def done(self, summary: Path | None = None) -> dict:
+        """{stage: summary row} of the stages already done (in this folder, or in `summary`)."""
+        summary = summary or self.summary
+        if not summary.is_file():
             return {}
-        with open(self.summary, newline="") as f:
+        with open(summary, newline="") as f:
             return {r["stage"]: r for r in csv.DictReader(f)}
+
+    @property
+    def own_stages(self) -> list[Stage]:
+        """The stages this folder runs: all but those borrowed from the sample it branches from."""
+        return [s for s in self.stages if s.name not in self.borrowed]
+
+    def _borrow(self) -> None:
+        """Find the stages shared with the sample this one branches from (Loading.branch_of), or refuse: no sample there,
+        other parameters, or shared stages not all done there."""
+        if self.source is None:
+            return
+        src, what = self.source, f"branch_of {self.row.loading.branch_of!r} ({self.source})"
+        if not ((src / "parameters.json").is_file() and (src / "stages.json").is_file()):
+            raise StudyError(f"{what}: no sample there (no parameters.json and stages.json)")
+
+        def common(p: dict) -> dict:
+            return {**p, "description": "", "loading": {k: v for k, v in p.get("loading", {}).items() if k not in BRANCH_FREE}}
+        theirs, mine = common(json.loads((src / "parameters.json").read_text())), common(parameters(self.row))
+        if newer_parameters(theirs, mine, self.row) is None:
+            mine = json.loads(json.dumps(mine))
+            differ = [f"{sec}.{k}" for sec in ("law", "preparation", "loading") for k in sorted(set(mine[sec]) | set(theirs.get(sec, {})))
+                      if mine[sec].get(k, "absent") != theirs.get(sec, {}).get(k, "absent")]
+            raise StudyError(f"{what} has other parameters than this row ({', '.join(differ)}); a branch may differ from it "
+                             f"only in loading.{', loading.'.join(BRANCH_FREE)}")
+        plan = {s["stage"]: s["parent"] for s in json.loads((src / "stages.json").read_text())}
+        shared: list[str] = []
+        for s in self.stages:  # a chain from the first stage: the same name after the same (shared) parent
+            if s.name not in plan or plan[s.name] != s.parent or not (s.parent is None or s.parent in shared):
+                break
+            shared.append(s.name)
+        if not shared:
+            raise StudyError(f"{what} shares no stage with this row's program (its first is {next(iter(plan), 'none')})")
+        done = self.done(src / "summary.csv")
+        missing = [n for n in shared if n not in done]
+        if missing:
+            raise StudyError(f"{what}: the {len(shared)} stages this row shares with it are not all done there ({len(missing)} "
+                             f"missing, from {missing[0]}): run that sample up to {shared[-1]} first")
+        self.borrowed = set(shared)
 
     def _claim_folder(self) -> None:
         """Refuse a folder that holds a run with other parameters; record this run's parameters."""
@@ -338,7 +391,8 @@ class Study:
                 params_file.write_text(json.dumps(mine, indent=1, sort_keys=True) + "\n")
         else:
             params_file.write_text(json.dumps(mine, indent=1, sort_keys=True) + "\n")
-        plan = [dict(stage=s.name, parent=s.parent, branch=s.branch) for s in self.stages]
+        plan = [dict(stage=s.name, parent=s.parent, branch=s.branch, **({"parent_from": self.row.loading.branch_of} if s.parent in self.borrowed else {}))
+                for s in self.own_stages]
         (self.out / "stages.json").write_text(json.dumps(plan, indent=1) + "\n")
 
     def run(self, until: str | None = None, deadline: float = math.inf) -> None:
@@ -346,9 +400,15 @@ class Study:
 
         deadline (time.time()): pause.Paused at the first pause or stage end after it (a run makes one
         pause or stage at least)."""
+        self._borrow()
+        if until in self.borrowed:
+            raise StudyError(f"--until {until}: that stage is read from the sample this one branches from ({self.source}), not run here")
         self._claim_folder()
+        if self.borrowed:
+            self.log(f"{self.row.description}: branch of {self.source}: its stages {self.stages[0].name} to "
+                     f"{self.stages[len(self.borrowed) - 1].name} are read from there")
         done = self.done()
-        for stage in self.stages:
+        for stage in self.own_stages:
             if stage.name in done:
                 continue
             if stage.parent is not None and not (self.checkpoint(stage.parent).is_file() or self.state_file(stage.parent).is_file()):
@@ -365,7 +425,8 @@ class Study:
                 break
             if time.time() >= deadline and stage is not self.stages[-1]:
                 raise pause.Paused(f"stopped after stage {stage.name}: its wall-time budget is spent; rerun to go on")
-        self.log(f"{self.row.description}: all {len(self.stages)} stages done" if len(self.done()) == len(self.stages)
+        own = self.own_stages
+        self.log(f"{self.row.description}: all {len(own)} stages done" if len(self.done()) == len(own)
                  else f"{self.row.description}: stopped after {until}")
 
     def _start_from(self, stage: Stage) -> str:
