@@ -229,8 +229,10 @@ def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
                 f"last ({tamp.stage.iloc[-1]}): {tamp.phi.iloc[-1]:.4f}; cohesionless Table II value {ref:.3f}")
         a, b = top.iloc[-1], tamp.iloc[0]
         if state_path(a).is_file() and state_path(b).is_file():
-            c = contacts.changes(state_file.load(state_path(a)), state_file.load(state_path(b)))
-            text += f"; contacts when F0 goes to zero: {c['maintained']} kept, {c['destroyed']} lost, {c['created']} created"
+            sa, sb = state_file.load(state_path(a)), state_file.load(state_path(b))
+            c = contacts.changes(sa, sb)
+            text += (f"; contacts when F0 goes to zero: {c['maintained']} kept, {c['destroyed']} lost, {c['created']} created; "
+                     f"rms displacement, affine part removed: {displacement.fields(sa, sb)['rms_nonaffine']:.2g} a")
         lines.append(text)
     return lines or ["- missing (no moist-tamping sample yet)"]
 

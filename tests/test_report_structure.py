@@ -88,7 +88,7 @@ def test_branches_are_read_with_their_source_and_kept_out_of_the_pooled_sections
     write_sample(tmp_path / "other" / "reload", law, prep, path, {}, loading=Loading(program="reload", unload_from=(0.1,), branch_of="../series/src"))
     text = report.build(tmp_path, tmp_path / "report").read_text()
     assert ("- tamp: Phi_max 0.7800 at P* = 10; F0 off: 0.7801; last (05-tamp-p1e-05): 0.7795; cohesionless Table II value 0.805; "
-            "contacts when F0 goes to zero: ") in text
+            "contacts when F0 goes to zero: 32 kept, 0 lost, 0 created; rms displacement, affine part removed: 0 a") in text
     assert ("- reload, path u0: unloaded from P_c* = 0.1 (Phi 0.6000) to 0.01: Phi 0.6003 (+3.0e-04); reloaded to P_c*: 0.6004 "
             "(+4.0e-04); at P* = 1: 0.6990 against 0.7000 on the direct curve") in text
     assert (tmp_path / "report" / "unloading_paths.png").is_file()
