@@ -27,6 +27,24 @@ def mean_normal_force(state) -> float:
     return float(state.fn.mean())
 
 
+def unbearable_without_adhesion(state, mu: float, mu_r: float) -> dict:
+    """Shares of the contacts (h < 0) whose forces a cohesionless contact could not bear (section III E, moist tamping).
+
+    The Coulomb and rolling bounds apply to the elastic part of the normal force only (section II B):
+    |T| <= mu F_N^e, |Gamma_R| <= mu_R F_N^e.  With F0 set to zero at fixed total forces, the whole
+    normal force N is elastic; a contact then stays in equilibrium only if N >= 0 (`tensile`: not),
+    |T| <= mu N (`sliding`: not, N >= 0) and |Gamma_R| <= mu_R N (`rolling`: not, N >= 0); `any`: one
+    of the three.  mu_R a length, in the state's unit (a)."""
+    c = state.contact.astype(bool)
+    n, t, g = state.fn[c], np.abs(state.ft_total[c]), np.abs(state.rolling_moment[c])
+    tensile = n < 0
+    sliding = ~tensile & (t > mu * n)
+    rolling = ~tensile & (g > mu_r * n)
+    share = (lambda m: float(m.mean())) if c.any() else (lambda m: float("nan"))
+    return dict(contacts=int(c.sum()), tensile=share(tensile), sliding=share(sliding), rolling=share(rolling),
+                any=share(tensile | sliding | rolling))
+
+
 def pdf(values, bins):
     """Probability density of `values` on `bins` (edges): (centres, density)."""
     h, edges = np.histogram(values, bins=bins, density=True)

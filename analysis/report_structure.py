@@ -231,8 +231,13 @@ def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
         if state_path(a).is_file() and state_path(b).is_file():
             sa, sb = state_file.load(state_path(a)), state_file.load(state_path(b))
             c = contacts.changes(sa, sb)
+            law = law_of(a.folder)
+            u = forces.unbearable_without_adhesion(sa, law["mu"], law["mur_over_a"] if law["kr_over_kn_a2"] > 0 else 0.0)
             text += (f"; contacts when F0 goes to zero: {c['maintained']} kept, {c['destroyed']} lost, {c['created']} created; "
-                     f"rms displacement, affine part removed: {displacement.fields(sa, sb)['rms_nonaffine']:.2g} a")
+                     f"rms displacement, affine part removed: {displacement.fields(sa, sb)['rms_nonaffine']:.2g} a; "
+                     f"contacts whose forces at P* = {a.p_star:.4g} no cohesionless contact bears (forces.unbearable_without_adhesion): "
+                     f"{100 * u['any']:.0f} % ({100 * u['tensile']:.0f} % tensile, {100 * u['sliding']:.0f} % beyond mu N, "
+                     f"{100 * u['rolling']:.0f} % beyond mu_R N)")
         lines.append(text)
     return lines or ["- missing (no moist-tamping sample yet)"]
 

@@ -28,6 +28,21 @@ def test_coordination_splits_by_the_sign_of_the_total_normal_force():
     assert z == dict(z=2.0, z_plus=1.0, z_minus=0.5, z_zero=0.5, n_distant=1)
 
 
+def test_contacts_unbearable_without_adhesion_break_the_coulomb_or_rolling_bound_on_their_total_force():
+    """Section III E: with F0 = 0 at fixed forces, N is all elastic; |T| <= mu N, |Gamma_R| <= mu_R N, N >= 0."""
+    import forces
+
+    # N = 2, 0.5, -0.5 (F_N^e = N + F0), and a distant attraction that is no contact
+    s = chain_state([2.0, 0.5, -0.5, -0.3], contact=[True, True, True, False])
+    arrays = dict(s.arrays, ft=np.array([0.9, 0.3, 0.0, 0.0]), ft_viscous=np.zeros(4), rolling_moment=np.array([0.011, 0.001, 0.0, 0.0]))
+    # mu F_N^e = 1.5, 0.75: all bearable with adhesion; without it the bounds are mu N = 1, 0.25 and mu_R N = 0.01, 0.0025
+    u = forces.unbearable_without_adhesion(State(arrays, {}), mu=0.5, mu_r=0.005)
+    assert u == dict(contacts=3, tensile=1 / 3, sliding=1 / 3, rolling=1 / 3, any=1.0)
+    arrays["ft"] = np.array([0.9, 0.2, 0.0, 0.0])  # within mu N = 0.25 now: the second contact slides no more
+    arrays["rolling_moment"] = np.array([0.009, 0.001, 0.0, 0.0])
+    assert forces.unbearable_without_adhesion(State(arrays, {}), mu=0.5, mu_r=0.005)["any"] == pytest.approx(1 / 3)
+
+
 def test_rattlers_are_removed_recursively():
     # a triangle 0-1-2 (the backbone) with a dangling chain 2-3-4 and a disk 5 with one contact on 4
     ids = np.array([[0, 1], [1, 2], [2, 0], [2, 3], [3, 4], [4, 5]])
