@@ -225,20 +225,22 @@ def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
             lines.append(f"- {sample}: missing ({'its loading is missing' if top.empty else 'not tamped yet'})")
             continue
         ref = paper("Phi", f"cohesionless {'RR' if g.rr.iloc[0] else 'noRR'} P/K_N=1e-5")[0]
-        text = (f"- {sample}: Phi_max {top.phi.max():.4f} at P* = {top.p_star.iloc[-1]:.4g}; F0 off: {tamp.phi.iloc[0]:.4f}; "
-                f"last ({tamp.stage.iloc[-1]}): {tamp.phi.iloc[-1]:.4f}; cohesionless Table II value {ref:.3f}")
         a, b = top.iloc[-1], tamp.iloc[0]
+        lines += [f"- {sample}" + (f" (a branch of {Path(a.folder).parent.name}/{Path(a.folder).name})" if g.source.iloc[0] else "") + ":",
+                  f"  - Phi {a.phi:.4f} at P* = {a.p_star:.4g} (Phi_max {top.phi.max():.4f}), {b.phi:.4f} once F0 = 0, "
+                  f"{tamp.phi.iloc[-1]:.4f} at P / K_N = {tamp.p_over_kn.iloc[-1]:.3g} ({tamp.stage.iloc[-1]}); cohesionless "
+                  f"samples compressed directly: {ref:.3f} (paper, Table II)"]
         if state_path(a).is_file() and state_path(b).is_file():
             sa, sb = state_file.load(state_path(a)), state_file.load(state_path(b))
             c = contacts.changes(sa, sb)
             law = law_of(a.folder)
             u = forces.unbearable_without_adhesion(sa, law["mu"], law["mur_over_a"] if law["kr_over_kn_a2"] > 0 else 0.0)
-            text += (f"; contacts when F0 goes to zero: {c['maintained']} kept, {c['destroyed']} lost, {c['created']} created; "
-                     f"rms displacement, affine part removed: {displacement.fields(sa, sb)['rms_nonaffine']:.2g} a; "
-                     f"contacts whose forces at P* = {a.p_star:.4g} no cohesionless contact bears (forces.unbearable_without_adhesion): "
-                     f"{100 * u['any']:.0f} % ({100 * u['tensile']:.0f} % tensile, {100 * u['sliding']:.0f} % beyond mu N, "
-                     f"{100 * u['rolling']:.0f} % beyond mu_R N)")
-        lines.append(text)
+            lines += [f"  - when F0 goes to zero: of {c['n_initial']} contacts {c['maintained']} kept, {c['destroyed']} lost, "
+                      f"{c['created']} created; rms displacement, affine part removed, {displacement.fields(sa, sb)['rms_nonaffine']:.2g} a "
+                      f"(the paper: very small displacements, hardly any change in the contact network)",
+                      f"  - contacts at P* = {a.p_star:.4g} whose forces no cohesionless contact bears (forces.unbearable_without_adhesion: "
+                      f"the bounds on the whole normal force N): {100 * u['any']:.0f} % ({100 * u['tensile']:.0f} % tensile, "
+                      f"{100 * u['sliding']:.0f} % beyond mu N, {100 * u['rolling']:.0f} % beyond mu_R N)"]
     return lines or ["- missing (no moist-tamping sample yet)"]
 
 
