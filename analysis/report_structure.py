@@ -244,56 +244,84 @@ def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
     return lines or ["- missing (no moist-tamping sample yet)"]
 
 
+def bulk_modulus_of(r) -> float:
+    """B / K_N of the state of summary row r from its sample's moduli table (moduli_table.py, the sample's own K_R),
+    NaN where there is none."""
+    import moduli_table
+
+    law = law_of(r.folder)
+    t = moduli_table.update(r.folder)
+    kr = law["kr_over_kn_a2"] if law["mur_over_a"] > 0 else 0.0
+    hit = t[(t.stage == r.stage) & np.isclose(t.kr_over_kn_a2, kr)] if len(t) else t
+    return float(hit.bulk.iloc[0]) if len(hit) else math.nan
+
+
+def unloading_path_line(sample: str, branch: str, p: pd.DataFrame, start, direct: pd.DataFrame, bulk: float) -> str:
+    """One unloading path of Fig. 13: from P_c* down (Phi against Eq. 7 about the state at P_c*, bulk modulus `bulk`),
+    and, reloaded, back at P_c* and past it against the direct curve."""
+    low = p.p_star.idxmin()
+    text = (f"- {sample}, path {branch}: unloaded from P_c* = {start.p_star:.4g} (Phi {start.phi:.4f}) to "
+            f"{p.p_star[low]:.4g}: Phi {p.phi[low]:.4f} ({p.phi[low] - start.phi:+.1e}")
+    if np.isfinite(bulk):
+        p_low = p.p_star[low] * start.p_over_kn / start.p_star
+        text += f"; Eq. 7 about P_c*, B = {bulk:.3g} K_N: {consolidation.eq7(p_low, start.phi, start.p_over_kn, bulk) - start.phi:+.1e}"
+    text += ")"
+    up = p.loc[low:].iloc[1:]
+    again = up[(up.p_star / start.p_star - 1).abs() < 2e-3]
+    if len(again):
+        text += f"; reloaded to P_c*: {again.phi.iloc[0]:.4f} ({again.phi.iloc[0] - start.phi:+.1e})"
+        past = up[up.p_star > start.p_star * 1.002]
+        if len(past):
+            last = past.iloc[-1]
+            ref = direct[(direct.branch == "load") & ((direct.p_star / last.p_star - 1).abs() < 2e-3)]
+            text += (f"; at P* = {last.p_star:.4g}: {last.phi:.4f}" + (f" against {ref.phi.iloc[0]:.4f} on the direct curve" if len(ref) else ""))
+    return text
+
+
 def unloading_paths(df: pd.DataFrame, out: Path) -> list[str]:
     """Fig. 13 (section III E): Phi along unloadings from intermediate states of the consolidation curve (program
-    'reload'), against the direct curve; the paper: no density change below the consolidation pressure P_c*, and a
-    reloading that retraces the direct curve past it."""
+    'reload'), against the direct curve; the paper: no density change below the consolidation pressure P_c*, a
+    response close to linear elasticity (Eq. 7, Fig. 14), and a reloading that retraces the direct curve past P_c*."""
     lines, drawn = [], []
     for sample, g in df[df.program == "reload"].groupby("sample"):
         own_load = g[g.branch == "load"]
         direct = own_load if len(own_load) else (src := source_rows(df, g))[src.branch.isin(["load", "unload"])]
         by_stage = {r.stage: r for _, r in pd.concat([direct, g]).iterrows()}
-        paths = [(b, p) for b, p in g.groupby("branch", sort=True) if b.startswith("u")]
+        paths = [(by_stage.get(p.parent.iloc[0]), p) for b, p in g.groupby("branch", sort=True) if b.startswith("u")]
+        paths = [(start, p, bulk_modulus_of(start)) for start, p in paths if start is not None]
         if direct.empty or not paths:
             lines.append(f"- {sample}: missing ({'its loading is missing' if direct.empty else 'no unloading yet'})")
             continue
-        for b, p in paths:
-            start = by_stage.get(p.parent.iloc[0])
-            if start is None:
-                continue
-            low = p.p_star.idxmin()
-            text = (f"- {sample}, path {b}: unloaded from P_c* = {start.p_star:.4g} (Phi {start.phi:.4f}) to "
-                    f"{p.p_star[low]:.4g}: Phi {p.phi[low]:.4f} ({p.phi[low] - start.phi:+.1e})")
-            up = p.loc[low:].iloc[1:]
-            again = up[(up.p_star / start.p_star - 1).abs() < 2e-3]
-            if len(again):
-                text += f"; reloaded to P_c*: {again.phi.iloc[0]:.4f} ({again.phi.iloc[0] - start.phi:+.1e})"
-                past = up[up.p_star > start.p_star * 1.002]
-                if len(past):
-                    last = past.iloc[-1]
-                    ref = direct[(direct.branch == "load") & ((direct.p_star / last.p_star - 1).abs() < 2e-3)]
-                    text += (f"; at P* = {last.p_star:.4g}: {last.phi:.4f}"
-                             + (f" against {ref.phi.iloc[0]:.4f} on the direct curve" if len(ref) else ""))
-            lines.append(text)
-        drawn.append((sample, direct, [(by_stage.get(p.parent.iloc[0]), p) for _, p in paths]))
+        lines += [unloading_path_line(sample, p.branch.iloc[0], p, start, direct, bulk) for start, p, bulk in paths]
+        drawn.append((sample, direct, paths))
     if not drawn:
         return lines or ["- missing (no sample with program 'reload' yet)"]
-    fig, axes = plt.subplots(1, len(drawn), figsize=(6.5 * len(drawn), 4.6), squeeze=False)
-    for ax, (sample, direct, paths) in zip(axes[0], drawn):
+    fig, axes = plt.subplots(len(drawn), 2, figsize=(13, 4.6 * len(drawn)), squeeze=False)
+    for (ax, zoom), (sample, direct, paths) in zip(axes, drawn):
         for branch, style, label in (("load", "k.-", "direct loading"), ("unload", "k.:", "unloading from the top")):
             d = direct[direct.branch == branch]
             if len(d):
                 ax.plot(d.p_star, d.phi, style, ms=4, lw=0.8, label=label)
-        for start, p in paths:
-            x, y = p.p_star.tolist(), p.phi.tolist()
-            if start is not None:
-                x, y = [start.p_star] + x, [start.phi] + y
-            ax.plot(x, y, "o-", ms=5, mfc="none", lw=1, label=f"path {p.branch.iloc[0]} (from P_c* = {x[0]:.3g})")
+        for start, p, bulk in paths:
+            x, y = [start.p_star] + p.p_star.tolist(), [start.phi] + p.phi.tolist()
+            line, = ax.plot(x, y, "o-", ms=5, mfc="none", lw=1, label=f"path {p.branch.iloc[0]} (from P_c* = {start.p_star:.3g})")
+            down = p.loc[: p.p_star.idxmin()]  # the unloading, before any reloading
+            zoom.plot(down.p_star / start.p_star, down.phi - start.phi, "o", ms=5, mfc="none", color=line.get_color(),
+                      label=f"path {p.branch.iloc[0]}")
+            if np.isfinite(bulk):
+                q = np.geomspace(down.p_star.min(), start.p_star, 50)
+                zoom.plot(q / start.p_star, consolidation.eq7(q * start.p_over_kn / start.p_star, start.phi, start.p_over_kn, bulk) - start.phi,
+                          "-", lw=0.8, color=line.get_color(), label=f"Eq. 7, B = {bulk:.3g} K_N at P_c*")
         ax.set_xscale("log")
         ax.set_xlabel("P* = a P / F0")
         ax.set_ylabel("solid fraction Phi")
         ax.set_title(f"{sample}: unloading and reloading (as Fig. 13)")
         ax.legend(fontsize=7)
+        zoom.set_xscale("log")
+        zoom.set_xlabel("P* / P_c*")
+        zoom.set_ylabel("Phi - Phi(P_c*)")
+        zoom.set_title("the unloadings, and linear elasticity about P_c* (Eq. 7, as Fig. 14)")
+        zoom.legend(fontsize=7)
     fig.tight_layout()
     plotting.save(fig, out / "unloading_paths.png")
     return ["![unloading paths](unloading_paths.png)", "", *lines]

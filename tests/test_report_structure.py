@@ -78,7 +78,7 @@ def test_branches_are_read_with_their_source_and_kept_out_of_the_pooled_sections
     law, prep = ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400, seed=1)
     a = lattice_state(n_side=4)
     load = [summary_row(f"{k:02d}-load-p{p:.4g}", p, phi) for k, (p, phi) in enumerate([(0.01, 0.50), (0.1, 0.60), (1.0, 0.70), (10, 0.78)])]
-    write_sample(tmp_path / "series" / "src", law, prep, load, {"03-load-p10": a})
+    write_sample(tmp_path / "series" / "src", law, prep, load, {"01-load-p0.1": a, "03-load-p10": a})
     tamp = [dict(summary_row("04-tamp-f0off", 1e-4, 0.7801, branch="tamp", f0=0.0), parent="03-load-p10"),
             dict(summary_row("05-tamp-p1e-05", 1e-5, 0.7795, branch="tamp", f0=0.0), p_over_kn=1e-5)]
     write_sample(tmp_path / "series" / "tamp", law, prep, tamp, {"04-tamp-f0off": a},
@@ -90,7 +90,9 @@ def test_branches_are_read_with_their_source_and_kept_out_of_the_pooled_sections
     assert ("- tamp (a branch of series/src):\n  - Phi 0.7800 at P* = 10 (Phi_max 0.7800), 0.7801 once F0 = 0, 0.7795 at P / K_N = 1e-05 "
             "(05-tamp-p1e-05); cohesionless samples compressed directly: 0.805 (paper, Table II)\n"
             "  - when F0 goes to zero: of 32 contacts 32 kept, 0 lost, 0 created; rms displacement, affine part removed, 0 a (the paper") in text
-    assert ("- reload, path u0: unloaded from P_c* = 0.1 (Phi 0.6000) to 0.01: Phi 0.6003 (+3.0e-04); reloaded to P_c*: 0.6004 "
+    # Eq. 7 about the state at P_c* (the lattice's B = K_N / 2): Phi_c (P - P_c) / B = 0.6 (1e-7 - 1e-6) / 0.5
+    assert ("- reload, path u0: unloaded from P_c* = 0.1 (Phi 0.6000) to 0.01: Phi 0.6003 (+3.0e-04; Eq. 7 about P_c*, B = 0.5 K_N: "
+            "-1.1e-06); reloaded to P_c*: 0.6004 "
             "(+4.0e-04); at P* = 1: 0.6990 against 0.7000 on the direct curve") in text
     assert (tmp_path / "report" / "unloading_paths.png").is_file()
     assert "| type 2 (P* = 0.01) | yes | 400 | 1 | 0.500 (one sample) |" in text  # the branches have no 00-load row anyway
