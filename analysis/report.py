@@ -482,7 +482,11 @@ def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
               "## Cohesionless cycle (section III A) and Eq. 8", "", *structure.cohesionless_cycle(df), "",
               *structure.table_eq8(df, paper), "",
               "## Moist tamping (section III E)", "", *structure.moist_tamping(every, paper), "",
-              "## Unloading from intermediate states (Fig. 13)", "", *structure.unloading_paths(every, out), "",
+              "## Unloading from intermediate states (Fig. 13)", "",
+              "Each path: Phi at its lowest pressure so far, its change from the state at P_c* and, in brackets, the change "
+              "Eq. 7 predicts with that state's bulk modulus (stiffness matrix); reloaded, Phi back at P_c* and past it. "
+              "The paper: no density change below P_c*, and past it the direct curve again.", "",
+              *structure.unloading_paths(every, out), "",
               "## Table IV: contact changes from P* = 0.177 to 0.237", "", *structure.table_iv(df, paper), ""]
     hist = structure.figure_history(df, out)
     parts += ["## Contact changes within that step (Fig. 28)", "",
