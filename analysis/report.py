@@ -482,6 +482,9 @@ def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
               "## Cohesionless cycle (section III A) and Eq. 8", "", *structure.cohesionless_cycle(df), "",
               *structure.table_eq8(df, paper), "",
               "## Moist tamping (section III E)", "", *structure.moist_tamping(every, paper), "",
+              "Contacts whose forces no contact without adhesion bears, along the loading (forces.unbearable_without_adhesion: "
+              "N >= 0, |T| <= mu N, |Gamma_R| <= mu_R N on the whole normal force N): what setting F0 to zero starts from.", "",
+              f"![unbearable without adhesion]({unb})" if (unb := structure.figure_unbearable(df, out)) else "missing (no cohesive loading state yet)", "",
               "## Unloading from intermediate states (Fig. 13)", "",
               "Each path: Phi at its lowest pressure so far, its change from the state at P_c* and, in brackets, the change "
               "Eq. 7 predicts with that state's bulk modulus (stiffness matrix); reloaded, Phi back at P_c* and past it. "

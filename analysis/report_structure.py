@@ -256,6 +256,38 @@ def bulk_modulus_of(r) -> float:
     return float(hit.bulk.iloc[0]) if len(hit) else math.nan
 
 
+def figure_unbearable(df: pd.DataFrame, out: Path) -> str | None:
+    """Along the loading of each cohesive sample, the shares of contacts whose forces a contact without adhesion could
+    not bear (forces.unbearable_without_adhesion): how far from a cohesionless equilibrium setting F0 to zero starts
+    (section III E)."""
+    sel = df[(df.kind != "cohesionless") & (df.branch == "load") & df.main_prep & (df.source == "")]
+    panels = (("any", "any of the three"), ("tensile", "tensile: N < 0"), ("sliding", "|T| > mu N"), ("rolling", "|Gamma_R| > mu_R N"))
+    fig, axes = plt.subplots(1, 4, figsize=(16, 3.8), sharey=True)
+    drawn = False
+    for sample, g in sel.groupby("sample"):
+        law = law_of(g.folder.iloc[0])
+        mu_r = law["mur_over_a"] if law["kr_over_kn_a2"] > 0 else 0.0
+        rows = [(r.p_star, forces.unbearable_without_adhesion(state_file.load(state_path(r)), law["mu"], mu_r))
+                for _, r in g.iterrows() if state_path(r).is_file()]
+        if len(rows) < 2:
+            continue
+        drawn = True
+        for ax, (key, _) in zip(axes, panels):
+            ax.plot([p for p, _ in rows], [u[key] for _, u in rows], "o-", ms=3, lw=1, label=f"{sample} ({g.kind.iloc[0]}, mu_R/a = {mu_r:g})")
+    if not drawn:
+        plt.close(fig)
+        return None
+    for ax, (_, title) in zip(axes, panels):
+        ax.set_xscale("log")
+        ax.set_xlabel("P*")
+        ax.set_title(title, fontsize=9)
+    axes[0].set_ylabel("share of the contacts")
+    axes[0].legend(fontsize=6)
+    fig.tight_layout()
+    plotting.save(fig, out / "unbearable_without_adhesion.png")
+    return "unbearable_without_adhesion.png"
+
+
 def unloading_path_line(sample: str, branch: str, p: pd.DataFrame, start, direct: pd.DataFrame, bulk: float) -> str:
     """One unloading path of Fig. 13: from P_c* down (Phi against Eq. 7 about the state at P_c*, bulk modulus `bulk`),
     and, reloaded, back at P_c* and past it against the direct curve."""

@@ -95,6 +95,7 @@ def test_branches_are_read_with_their_source_and_kept_out_of_the_pooled_sections
             "-1.1e-06); reloaded to P_c*: 0.6004 "
             "(+4.0e-04); at P* = 1: 0.6990 against 0.7000 on the direct curve") in text
     assert (tmp_path / "report" / "unloading_paths.png").is_file()
+    assert "![unbearable without adhesion](unbearable_without_adhesion.png)" in text  # the source's two loading states
     assert "| type 2 (P* = 0.01) | yes | 400 | 1 | 0.500 (one sample) |" in text  # the branches have no 00-load row anyway
     # the moduli and the geometry tables list the source's state, not the branch's (which exists: F0 off)
     assert "| src | 03-load-p10 | P* = 10 |" in text and "| tamp | 04-tamp-f0off |" not in text
