@@ -207,7 +207,7 @@ def cohesionless_cycle(df: pd.DataFrame) -> list[str]:
 
 def source_rows(df: pd.DataFrame, g: pd.DataFrame) -> pd.DataFrame:
     """The stage rows of the sample that branch g shares its first stages with (Loading.branch_of), or none."""
-    source = g.source.iloc[0] if "source" in g else ""
+    source = g.source.iloc[0]
     if not source:
         return df.iloc[:0]
     return df[df.folder.map(lambda f: str(Path(f).resolve())) == source]
@@ -295,8 +295,7 @@ def unloading_path_line(sample: str, branch: str, p: pd.DataFrame, start, direct
     text = (f"- {sample}, path {branch}: unloaded from P_c* = {start.p_star:.4g} (Phi {start.phi:.4f}) to "
             f"{p.p_star[low]:.4g}: Phi {p.phi[low]:.4f} ({p.phi[low] - start.phi:+.1e}")
     if np.isfinite(bulk):
-        p_low = p.p_star[low] * start.p_over_kn / start.p_star
-        text += f"; Eq. 7 about P_c*, B = {bulk:.3g} K_N: {consolidation.eq7(p_low, start.phi, start.p_over_kn, bulk) - start.phi:+.1e}"
+        text += f"; Eq. 7 about P_c*, B = {bulk:.3g} K_N: {consolidation.eq7(p.p_over_kn[low], start.phi, start.p_over_kn, bulk) - start.phi:+.1e}"
     text += ")"
     up = p.loc[low:].iloc[1:]
     again = up[(up.p_star / start.p_star - 1).abs() < 2e-3]

@@ -14,7 +14,7 @@ from pathlib import Path
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "yade-scripts"))
-from params import Preparation  # noqa: E402  (plain Python: the preparation's parameters and their defaults)
+from params import Loading, Preparation  # noqa: E402  (plain Python: the preparation's parameters and their defaults)
 
 
 def case_of(params: dict) -> dict:
@@ -40,10 +40,10 @@ def law_of(folder) -> dict:
 
 
 def source_of(folder, params: dict) -> str:
-    """The folder of the sample a branch shares its first stages with (Loading.branch_of, relative to the branch's parent
-    folder), resolved; "" for a sample that is no branch."""
-    branch_of = params["loading"].get("branch_of", "")
-    return str((Path(folder).parent / branch_of).resolve()) if branch_of else ""
+    """The folder of the sample a branch shares its first stages with (Loading.branch_source), "" for a sample that is
+    no branch."""
+    source = Loading(branch_of=params["loading"].get("branch_of", "")).branch_source(folder)
+    return str(source) if source else ""
 
 
 def load_samples(root) -> pd.DataFrame:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 #: mass per unit area that gives m = 1 to a disk of diameter a = 1
 DENSITY = 4.0 / math.pi
@@ -357,6 +358,11 @@ class Loading:
         if self.history_at is None:
             return None if prep.kind == "cohesionless" else 0.01 * P_FACTOR**11
         return self.history_at or None
+
+    def branch_source(self, folder) -> Path | None:
+        """The folder of the sample this one branches from (branch_of, relative to the parent of the row's
+        `folder`), resolved; None for a row that is no branch."""
+        return (Path(folder).parent / self.branch_of).resolve() if self.branch_of else None
 
     def highest_pressure(self, prep: Preparation) -> float:
         if self.p_max is not None:

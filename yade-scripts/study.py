@@ -307,7 +307,7 @@ class Study:
         self.stages = stages(row, self.out)
         self.by_name = {s.name: s for s in self.stages}
         self.summary = self.out / "summary.csv"
-        self.source = (self.out.parent / row.loading.branch_of).resolve() if row.loading.branch_of else None
+        self.source = row.loading.branch_source(self.out)
         self.borrowed: set[str] = set()  # the stages read from self.source (_borrow)
         git_revision()  # read now, when this process's code is imported
         if plugin_build().endswith("+stale"):
