@@ -57,6 +57,11 @@ def paper(quantity: str, case: str):
     return float(row.value.iloc[0]), (float(pm) if pd.notna(pm) else None)
 
 
+def eq11_of(case: str) -> dict:
+    """The paper's Eq. 11 fit of a case of Table III ("mu_R/a=0.005"): the keyword arguments of consolidation.eq11."""
+    return {k: paper(q, case)[0] for k, q in (("phi0", "Phi0"), ("lam", "lambda"), ("alpha", "alpha"), ("p1", "P1*"), ("p0", "P0*"))}
+
+
 def fmt(x, digits=3) -> str:
     return "missing" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.{digits}f}"
 
@@ -215,7 +220,7 @@ def started_from(r) -> str:
 def figure_phi(df: pd.DataFrame, out: Path) -> str:
     """Phi against P* (cohesive, Figs. 5-8, with the paper's Eq. 11 fits of Table III) and against P/K_N (cohesionless,
     Fig. 1): loading filled, unloading open."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.6), width_ratios=(1.25, 1))
     for ax, cohesive in zip(axes, (True, False)):
         sel = df[(df.kind != "cohesionless") == cohesive]
         for sample, g in sel.groupby("sample"):
@@ -230,9 +235,9 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
         if cohesive:  # the paper's fits of Eq. 11 (Table III), from P0* up, for the two RR levels of Table II
             for mur, style in (("0", ":"), ("0.005", "--")):
                 case = f"mu_R/a={mur}"
-                phi0, p0, lam, alpha, p1 = (paper(q, case)[0] for q in ("Phi0", "P0*", "lambda", "alpha", "P1*"))
-                q = np.geomspace(p0, 13.34, 60)
-                ax.plot(q, 1 / consolidation.eq11(q, phi0, lam, alpha, p1, p0), "k", ls=style, lw=0.8,
+                fit = eq11_of(case)
+                q = np.geomspace(fit["p0"], 13.34, 60)
+                ax.plot(q, 1 / consolidation.eq11(q, **fit), "k", ls=style, lw=0.8,
                         label=f"paper, Eq. 11 fit, mu_R/a = {mur}")
         cases = (["type 1 noRR P*=0.01", "type 1 RR P*=0.01", "type 2 noRR P*=0.01", "type 2 RR P*=0.01"] if cohesive
                  else ["cohesionless noRR P/K_N=1e-5", "cohesionless RR P/K_N=1e-5"])
@@ -243,10 +248,14 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
             name = c.rsplit(" ", 1)[0].replace("cohesionless ", "").replace("noRR", "no RR")
             ax.annotate(name, (0.01 if cohesive else 1e-5, v), xytext=(-6, 0), textcoords="offset points", ha="right", va="center", fontsize=6)
         ax.set_xscale("log")
+        ax.set_xlim(left=(0.01 if cohesive else 1e-5) / 4)  # room for those names inside the axes
         ax.set_xlabel("P* = a P / F0" if cohesive else "P / K_N")
         ax.set_ylabel("solid fraction Phi")
         ax.set_title("cohesive samples" if cohesive else "cohesionless samples")
-        ax.legend(fontsize=7)
+        if cohesive:  # many samples: the legend beside the axes, where it hides no curve
+            ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1), borderaxespad=0)
+        else:
+            ax.legend(fontsize=7)
         if sel.empty:
             ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
     fig.tight_layout()
@@ -551,6 +560,7 @@ def build(results: Path, out: Path) -> Path:
             parts += physics_sections(df, out)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
+                  "## Strain jumps against N (section VI)", "", *numerics.strain_jumps(every, eq11_of("mu_R/a=0.005"), out), "",
                   "## The first compression against N and the cell's mass (issue 6)", "",
                   *numerics.first_compression_against_n(every, results, paper("Phi", "type 2 RR P*=0.01"), out), "",
                   "## Stiff and extreme cases (issue 6)", "", *numerics.extremes(every, results), "",

@@ -20,6 +20,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
+import jumps  # noqa: E402
 import plotting  # noqa: E402
 from samples import case_of, expected_stages, parameters  # noqa: E402
 
@@ -227,6 +228,86 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
                   f"as N^{b:.2f} (+- {db:.2f}) and its simulated time as N^{c:.2f} (+- {dc:.2f}); a step costs about N (disks and "
                   f"contacts: \"Speed\" in the README), so a loading's work grows as N^{1 + b:.2f}."]
     return lines
+
+
+def strain_jumps(df: pd.DataFrame, eq11: dict, out: Path | None = None, p_top: float = 1.334) -> list[str]:
+    """How jerky the consolidation is against N (section VI: the strain jumps should shrink as N grows): the step strains
+    (jumps.step_strains) of the loading from eq11's P0* to p_top of type 2 samples with the main series' RR and numerics,
+    their largest share and coefficient of variation (jumps.jerkiness) by N, against the same measures of the paper's
+    smooth Eq. 11 curve (eq11: phi0, lam, alpha, p1, p0 of Table III) on the same ladder.  With out, also the figure
+    out/strain_jumps.png."""
+    rows, curves = [], []
+    for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample") if len(df) else []:
+        if not main_series_numerics(parameters(g.folder.iloc[0])):
+            continue
+        loads = g[g.branch == "load"]
+        if not len(loads) or loads.p_star.max() < p_top * 0.999:
+            continue  # not loaded that far yet
+        loads = loads[(loads.p_star >= eq11["p0"] * (1 - 1e-3)) & (loads.p_star <= p_top * (1 + 1e-3))]
+        e = jumps.step_strains(loads.p_star, loads.phi, eq11["p0"], p_top)
+        curves.append((int(g.n.iloc[0]), sample, loads.p_star.values, e))
+    ladder = max((c[2] for c in curves), key=len, default=[])  # the main series' ladder: every rung from P0* to p_top
+    left_out = [c[1] for c in curves if len(c[2]) < 3 or len(c[2]) != len(ladder) or not np.allclose(c[2], ladder, rtol=1e-6) or not c[3].sum() > 0]
+    curves = [c for c in curves if c[1] not in left_out]
+    if not curves:
+        return [f"missing (no type 2 sample with the default numerics loaded to P* = {p_top:g} on the ladder of the main series yet)"]
+    for n, sample, p, e in curves:
+        j = jumps.jerkiness(e)
+        rows.append(dict(n=n, sample=sample, strain=j.strain, share=j.largest_share, cv=j.cv, steps=j.steps))
+    t = pd.DataFrame(rows)
+    smooth = jumps.jerkiness(jumps.smooth_steps(ladder, **eq11))
+    fmt = lambda x: f"{x.mean():.2f}" + (f" +- {x.std(ddof=1):.2f}" if len(x) > 1 else "")  # noqa: E731
+    lines = [f"Type 2 samples, mu_R/a = 0.005, every numerical setting at its default: the {t.steps.iloc[0]} loading steps from "
+             f"P0* = {eq11['p0']:g} to {p_top:g}, each step's area strain d eps = ln(Phi_k+1 / Phi_k) (analysis/jumps.py). "
+             "Mean +- seeds' std where there are several. The paper's Eq. 11 fit (Table III, with RR) on the same ladder is what "
+             "a smooth curve gives; section VI expects the jumps to shrink as N grows, and the curve to be smooth for N -> infinity.", "",
+             "| N | samples | strain over the steps | largest step's share | coefficient of variation of the steps |", "|---|---|---|---|---|"]
+    for n, h in t.groupby("n"):
+        lines.append(f"| {n} | {len(h)} | {fmt(h.strain)} | {fmt(h.share)} | {fmt(h.cv)} |")
+    lines.append(f"| paper's Eq. 11 fit (smooth) | | {smooth.strain:.2f} | {smooth.largest_share:.2f} | {smooth.cv:.2f} |")
+    if left_out:
+        lines += ["", f"Left out (other pressures, or no compaction, between P0* and {p_top:g}): {', '.join(left_out)}."]
+    if t.n.nunique() >= 3:
+        b, db = power_law(t.n, t.cv)
+        lines += ["", f"Fitted over the {len(t)} samples: the coefficient of variation goes as N^{b:.2f} (+- {db:.2f}); if each step's strain "
+                  "were the sum of many independent rearrangements, each of a strain ~ 1/N, it would go as N^-0.5 (down to the "
+                  "smooth curve's own value)."]
+    if out is not None:
+        strain_jumps_figure(curves, t, ladder, jumps.smooth_steps(ladder, **eq11), smooth.cv, out / "strain_jumps.png")
+        lines += ["", "![strain jumps](strain_jumps.png)"]
+    return lines
+
+
+def strain_jumps_figure(curves, t: pd.DataFrame, ladder, smooth_steps, smooth_cv: float, path: Path) -> None:
+    """Each sample's step strains against P* (a colour per N) with Eq. 11's smooth steps; the coefficient of variation
+    against N."""
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
+    sizes = sorted({n for n, *_ in curves})
+    colour = {n: f"C{k}" for k, n in enumerate(sizes)}
+    seen = set()
+    for n, sample, p, e in sorted(curves, key=lambda c: c[:2]):
+        ax.plot(np.sqrt(p[1:] * p[:-1]), e, "o-", ms=3, lw=0.7, color=colour[n], alpha=0.8, label=f"N = {n}" if n not in seen else None)
+        seen.add(n)
+    ax.plot(np.sqrt(ladder[1:] * ladder[:-1]), smooth_steps, "k--", lw=1.2, label="paper, Eq. 11 fit (mu_R/a = 0.005)")
+    ax.set_xscale("log")
+    ax.set_xlabel("P* (geometric mean of the step's two pressures)")
+    ax.set_ylabel("step's area strain d eps = ln(Phi_k+1 / Phi_k)")
+    ax.set_title("Type 2 with RR: compaction per loading step", fontsize=10)
+    ax.legend(fontsize=7)
+    m = t.groupby("n").cv
+    bx.plot(t.n, t.cv, "o", color="0.6", ms=3, label="each sample")
+    bx.errorbar(m.mean().index, m.mean(), yerr=m.std(ddof=1).fillna(0), fmt="s-", color="C0", capsize=3, label="mean +- seeds' std")
+    bx.axhline(smooth_cv, color="k", ls="--", lw=1, label="paper's Eq. 11 fit (smooth)")
+    bx.set_xscale("log")
+    bx.set_xticks(sizes)
+    bx.xaxis.set_major_formatter(ticker.FormatStrFormatter("%d"))
+    bx.xaxis.set_minor_formatter(ticker.NullFormatter())
+    bx.set_ylim(bottom=0)
+    bx.set_xlabel("N (disks)")
+    bx.set_ylabel("coefficient of variation of the step strains")
+    bx.set_title("Jerkiness against N", fontsize=10)
+    bx.legend(fontsize=7)
+    plotting.save(fig, path)
 
 
 def power_law(x, y) -> tuple[float, float]:

@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 import consolidation as cons
+import jumps
 
 #: Table III, mu_R / a = 0.005 (P1* from its caption)
 RR = dict(phi0=0.515, lam=0.194, alpha=1.08, p1=0.900, p0=0.0316)
@@ -43,3 +44,32 @@ def test_eq9_fit_recovers_the_plasticity_index_of_a_straight_yield_locus():
     assert f["lam"] == pytest.approx(0.194, abs=4 * f["lam_err"])
     assert f["phi0"] == pytest.approx(0.515, abs=4 * f["phi0_err"])
     assert f["lam_err"] < 0.02
+
+
+# ---------------------------------------------------------------- strain jumps (section VI)
+
+def test_step_strains_are_the_log_ratios_of_phi_within_the_range():
+    p = [0.01, 0.02, 0.04, 0.08, 0.16]
+    phi = [0.50, 0.50, 0.55, 0.66, 0.66]
+    e = jumps.step_strains(p, phi, 0.02, 0.08)  # states at 0.02, 0.04, 0.08: two steps
+    assert e == pytest.approx([np.log(1.1), np.log(1.2)], rel=1e-12)
+    with pytest.raises(ValueError, match="must increase"):
+        jumps.step_strains([0.01, 0.01], [0.5, 0.6], 0.0, 1.0)
+
+
+def test_jerkiness_of_even_steps_and_of_a_single_jump():
+    even = jumps.jerkiness([0.02] * 5)
+    assert (even.largest_share, even.cv) == pytest.approx((0.2, 0.0), abs=1e-12)
+    # all the strain S in one of k steps: mean S/k, population std S sqrt(k-1)/k, so cv = sqrt(k-1)
+    one = jumps.jerkiness([0, 0, 0.3, 0, 0])
+    assert (one.largest_share, one.cv, one.strain) == pytest.approx((1.0, 2.0, 0.3), rel=1e-12)
+    with pytest.raises(ValueError, match="positive total"):
+        jumps.jerkiness([0.0, 0.0])
+
+
+def test_eq11s_smooth_steps_are_eq9s_far_below_p1():
+    # P1* far above the ladder: the bracket of Eq. 11 is 1 and 1/Phi = 1/Phi0 - lambda ln(P*/P0*) (Eq. 9)
+    fit = dict(RR, p1=1e9)
+    p = 0.0316 * 10 ** (np.arange(0, 6) / 8)
+    inv = 1 / fit["phi0"] - fit["lam"] * np.log(p / fit["p0"])
+    assert jumps.smooth_steps(p, **fit) == pytest.approx(np.log(inv[:-1] / inv[1:]), rel=1e-9)

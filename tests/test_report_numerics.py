@@ -110,3 +110,36 @@ def test_the_steps_to_equilibrium_against_n_are_tabulated_and_fitted_by_a_power_
     error = math.sqrt(6 * (math.log(1.1) / 2) ** 2 / (6 - 2) / ((lx - lx.mean()) ** 2).sum())
     assert f"the loading's steps grow as N^0.50 (+- {error:.2f}) and its simulated time as N^0.25 (+- {error:.2f})" in lines[-1]
     assert "a loading's work grows as N^1.50" in lines[-1]
+
+
+def test_the_strain_jumps_against_n_come_from_the_steps_above_p0(tmp_path):
+    """Hand-built loadings whose 13 steps from P0* = 0.0316 to 1.334 put the strain into m equal jumps (m = 1, 4, 12 at
+    N = 200, 800, 3200): the largest share is 1/m and the coefficient of variation sqrt(13/m - 1); a jump below P0*
+    is left out, and so is a sample loaded on another ladder. The smooth row is Eq. 11 far below P1* (Eq. 9), in closed
+    form."""
+    k0 = 4  # LADDER[4] = 0.0316
+    for n, m in ((200, 1), (800, 4), (3200, 12)):
+        jump = 0.26 / m
+        eps = [0.0] * k0 + [0.1]  # below P0*: the first compression's and a jump at P* 0.0237 -> 0.0316, both left out
+        eps += [jump if k < m else 0.0 for k in range(13)]
+        phi = 0.4 * np.exp(np.cumsum(eps))
+        rows = [summary_row(f"{k:02d}-load-p{p:.4g}", p, f) for k, (p, f) in enumerate(zip(LADDER, phi[:len(LADDER)]))]
+        write_sample(tmp_path / "series" / f"n{n}", ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=n, seed=1), rows, {})
+    write_sample(tmp_path / "series" / "sparse", ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=800, seed=2),
+                 [summary_row(f"{k:02d}-load-p{p:.4g}", p, f) for k, (p, f) in enumerate(((0.01, 0.4), (LADDER[k0], 0.5), (1.334, 0.7)))], {})
+    eq9 = dict(phi0=0.5, lam=0.2, alpha=1.0, p1=1e9, p0=LADDER[k0])
+    lines = numerics.strain_jumps(load_samples(tmp_path), eq9, tmp_path)
+    for n, m in ((200, 1), (800, 4), (3200, 12)):
+        row = next(l for l in lines if l.startswith(f"| {n} |"))
+        assert cells(row)[1:5] == ["1", "0.26", f"{1 / m:.2f}", f"{math.sqrt(13 / m - 1):.2f}"]
+    inv = 1 / eq9["phi0"] - eq9["lam"] * np.log(np.array(LADDER[k0:]) / eq9["p0"])
+    smooth = np.log(inv[:-1] / inv[1:])
+    row = next(l for l in lines if l.startswith("| paper's Eq. 11 fit"))
+    assert cells(row)[2:5] == [f"{smooth.sum():.2f}", f"{smooth.max() / smooth.sum():.2f}", f"{smooth.std() / smooth.mean():.2f}"]
+    assert "Left out (other pressures, or no compaction, between P0* and 1.334): sparse." in lines
+    assert (tmp_path / "strain_jumps.png").is_file()
+
+
+def cells(row: str) -> list[str]:
+    """The cells of a Markdown table row."""
+    return [c.strip() for c in row.split("|")[1:-1]]
