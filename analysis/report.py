@@ -34,6 +34,7 @@ import coordination  # noqa: E402
 import forces  # noqa: E402
 import network  # noqa: E402
 import plotting  # noqa: E402
+import report_cases as cases  # noqa: E402
 import report_elastic as elastic  # noqa: E402
 import report_geometry as geometry  # noqa: E402
 import report_numerics as numerics  # noqa: E402
@@ -482,6 +483,8 @@ def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
               "Type 1 and cohesionless samples are compressed from the fluid by the stress-controlled cell, whose mass and "
               "damping the paper does not give: they move Phi by about 0.01 (section \"The cell's dynamics\" below).", "",
               "## Consolidation", "", phi_max(df), "", f"![Phi against pressure]({figure_phi(df, out)})", "",
+              "### Against the aggregation's agitation and the rolling resistance (Figs. 8-9)", "",
+              f"![Phi and z by case]({fig8})" if (fig8 := cases.figure_cases(df, out)) else "missing (no type 2 sample yet)", "",
               "## Table III: fit of Eq. 11 (regimes II-III)", "",
               "Each type 2 sample's loading branch from the paper's P0* on; one standard error from the fit's covariance; "
               "with two samples or more, the fit of their mean 1/Phi with bootstrap errors over samples.", "",
@@ -560,6 +563,8 @@ def build(results: Path, out: Path) -> Path:
             parts += physics_sections(df, out)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
+                  "## Consolidation against N (Fig. 5)", "",
+                  f"![Phi by N]({fig5})" if (fig5 := cases.figure_against_n(every, eq11_of("mu_R/a=0.005"), out)) else "missing (no type 2 sample with RR yet)", "",
                   "## Strain jumps against N (section VI)", "", *numerics.strain_jumps(every, eq11_of("mu_R/a=0.005"), out), "",
                   "## The first compression against N and the cell's mass (issue 6)", "",
                   *numerics.first_compression_against_n(every, results, paper("Phi", "type 2 RR P*=0.01"), out), "",

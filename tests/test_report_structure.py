@@ -6,7 +6,9 @@ import numpy as np
 import pandas as pd
 
 import report
+import report_cases as cases
 from params import ContactLaw, Loading, Preparation
+from samples import load_samples
 from state import State
 from synthetic import lattice_state, save
 
@@ -193,3 +195,23 @@ def test_the_one_step_experiment_lists_each_value_with_its_collapse_and_draws_it
     # the default and its replica: their spread, the step's chaos (std of 0.6524 and 0.6624: 0.0071)
     assert "2 replicas of cell_mass = 1, Phi after 0.6574 +- 0.0071 (range 0.6524-0.6624)" in text
     assert (tmp_path / "report" / "one_step_t2RR-n300-09-load-p0.1334-cell_mass.png").is_file()
+
+
+def test_figs_8_9_take_the_type_2_samples_of_the_papers_size_by_case(tmp_path):
+    """The main series and special samples of N = 1400 are labelled by V0/V*, mu_R/a and K_R; another size, a type 1
+    sample and a sample loaded from a lower first pressure (Fig. 12's) are not drawn."""
+    rows = [summary_row("00-load-p0.01", 0.01, 0.5), summary_row("01-load-p0.01334", 0.01334, 0.51)]
+    samples = {"main": (ContactLaw(mur_over_a=0.005), Preparation(kind="type2")),
+               "norr": (ContactLaw(mur_over_a=0.0), Preparation(kind="type2", seed=2)),
+               "agitated": (ContactLaw(mur_over_a=0.0), Preparation(kind="type2", v0_over_vstar=95, seed=3)),
+               "small": (ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400)),
+               "typeone": (ContactLaw(mur_over_a=0.005), Preparation(kind="type1")),
+               "low": (ContactLaw(mur_over_a=0.005), Preparation(kind="type2", first_pressure=0.002, seed=4))}
+    for name, (law, prep) in samples.items():
+        write_sample(tmp_path / "special" / name, law, prep, rows, {})
+    df = load_samples(tmp_path)
+    picked = [(case, sample) for case, sample, _ in cases.samples_by_case(df)]
+    assert picked == [("V0/V* = 9.5, mu_R/a = 0", "norr"), ("V0/V* = 9.5, mu_R/a = 0.005, K_R/(K_N a^2) = 0.0001", "main"),
+                      ("V0/V* = 95, mu_R/a = 0", "agitated")]
+    assert cases.figure_cases(df, tmp_path) == "consolidation_cases.png" and (tmp_path / "consolidation_cases.png").is_file()
+    assert cases.figure_cases(df[df["sample"] == "small"], tmp_path) is None

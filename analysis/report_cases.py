@@ -1,0 +1,101 @@
+"""The report's consolidation curves case by case: against the number of disks N (Fig. 5), and against the
+agitation of the aggregation V0/V* and the rolling resistance (Figs. 8-9: Phi and the coordination number z, distant
+attractions included, against P*).  Each sample is one curve, loading filled and unloading open; report.py places
+the figures.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import consolidation  # noqa: E402
+import plotting  # noqa: E402
+from report_numerics import main_series_numerics  # noqa: E402
+from samples import parameters  # noqa: E402
+from params import Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
+
+#: the paper's N of Figs. 8-9 (the main series' size)
+PAPER_N = 1400
+
+
+def draw_cycle(ax, g: pd.DataFrame, y: str, colour, label: str | None) -> None:
+    """One sample's loading (filled) and unloading (open) of column y against P*."""
+    g = g[g.branch.isin(["load", "unload"])]
+    load = g.branch == "load"
+    ax.plot(g.p_star[load], g[y][load], "o-", ms=3, lw=0.8, color=colour, label=label)
+    if (~load).any():
+        ax.plot(g.p_star[~load], g[y][~load], "o--", ms=3, lw=0.8, mfc="none", color=colour)
+
+
+def figure_against_n(every: pd.DataFrame, eq11: dict, out: Path) -> str | None:
+    """Fig. 5: Phi against P* of the type 2 samples with the main series' RR and numerics, a colour per N, with the
+    paper's Eq. 11 fit (eq11: consolidation.eq11's keywords)."""
+    sel = every[(every.kind == "type2") & (every.mur_over_a == 0.005) & (every.p_star > 0)] if len(every) else every
+    picked = [(int(g.n.iloc[0]), s, g) for s, g in sel.groupby("sample") if main_series_numerics(parameters(g.folder.iloc[0]))] if len(sel) else []
+    if not picked:
+        return None
+    sizes = sorted({n for n, *_ in picked})
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    seen = set()
+    for n, sample, g in sorted(picked, key=lambda t: t[:2]):
+        draw_cycle(ax, g, "phi", f"C{sizes.index(n)}", None if n in seen else f"N = {n}")
+        seen.add(n)
+    q = np.geomspace(eq11["p0"], 13.34, 60)
+    ax.plot(q, 1 / consolidation.eq11(q, **eq11), "k--", lw=1, label="paper, Eq. 11 fit (mu_R/a = 0.005)")
+    ax.set_xscale("log")
+    ax.set_xlabel("P* = a P / F0")
+    ax.set_ylabel("solid fraction Phi")
+    ax.set_title("Type 2 with RR: consolidation against N (Fig. 5)", fontsize=10)
+    ax.legend(fontsize=7)
+    path = out / "consolidation_vs_n.png"
+    plotting.save(fig, path)
+    return path.name
+
+
+def case_label(params: dict) -> str:
+    """V0/V*, mu_R/a and K_R / (K_N a^2) (the latter only with RR)."""
+    law, prep = params["law"], params["preparation"]
+    rr = f", K_R/(K_N a^2) = {law['kr_over_kn_a2']:g}" if law["mur_over_a"] > 0 else ""
+    return f"V0/V* = {prep['v0_over_vstar']:g}, mu_R/a = {law['mur_over_a']:g}{rr}"
+
+
+def samples_by_case(df: pd.DataFrame) -> list[tuple[str, str, pd.DataFrame]]:
+    """(case_label, sample, its stages with P* > 0) of the type 2 samples of the paper's size loaded from the main
+    series' first pressure (not Fig. 12's lower one), sorted."""
+    sel = df[(df.kind == "type2") & (df.n == PAPER_N) & (df.p_star > 0)] if len(df) else df
+    first = Preparation(kind="type2").first_pressure
+    picked = []
+    for sample, g in sel.groupby("sample") if len(sel) else []:
+        params = parameters(g.folder.iloc[0])
+        if params["preparation"].get("first_pressure", first) == first:
+            picked.append((case_label(params), sample, g))
+    return sorted(picked, key=lambda t: t[:2])
+
+
+def figure_cases(df: pd.DataFrame, out: Path) -> str | None:
+    """Figs. 8-9: Phi and z against P* of samples_by_case, a colour per case: the main series and the special samples."""
+    picked = samples_by_case(df)
+    if not picked:
+        return None
+    cases = sorted({c for c, *_ in picked})
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    for ax, y, name in zip(axes, ("phi", "z"), ("solid fraction Phi", "coordination number z (distant attractions included)")):
+        seen = set()
+        for case, sample, g in picked:
+            draw_cycle(ax, g, y, f"C{cases.index(case)}", None if case in seen else case)
+            seen.add(case)
+        ax.set_xscale("log")
+        ax.set_xlabel("P* = a P / F0")
+        ax.set_ylabel(name)
+    axes[0].set_title(f"Type 2, N = {PAPER_N}: agitation and RR (Fig. 8)", fontsize=10)
+    axes[1].set_title("The same samples' z (Fig. 9)", fontsize=10)
+    axes[0].legend(fontsize=7)
+    path = out / "consolidation_cases.png"
+    plotting.save(fig, path)
+    return path.name
