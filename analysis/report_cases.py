@@ -99,3 +99,43 @@ def figure_cases(df: pd.DataFrame, out: Path) -> str | None:
     path = out / "consolidation_cases.png"
     plotting.save(fig, path)
     return path.name
+
+
+def low_first_pressure(df: pd.DataFrame, eq11: dict, out: Path) -> list[str]:
+    """Fig. 12: type 2 samples with RR loaded from a first pressure below the main series' (Preparation.first_pressure)
+    against Eq. 9 with the paper's Table III parameters (eq11: phi0, lam, p0 of consolidation.eq11's keywords),
+    extrapolated below P0*, and against the main series' samples of the same RR; a line per sample with its largest
+    distance |Phi - Phi_Eq.9| from its first pressure to P0*."""
+    first = Preparation(kind="type2").first_pressure
+    sel = df[(df.kind == "type2") & (df.mur_over_a == 0.005) & (df.branch == "load")] if len(df) else df
+    low, main = [], []
+    for sample, g in sel.groupby("sample") if len(sel) else []:
+        p_first = parameters(g.folder.iloc[0])["preparation"].get("first_pressure", first)
+        if p_first < first:
+            low.append((sample, g))
+        elif g.main_prep.iloc[0]:
+            main.append((sample, g))
+    if not low:
+        return ["missing (no type 2 sample with RR loaded from a lower first pressure yet)"]
+    eq9 = lambda p: 1 / consolidation.eq9(p, eq11["phi0"], eq11["lam"], eq11["p0"])  # noqa: E731
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for k, (sample, g) in enumerate(main):
+        ax.plot(g.p_star, g.phi, "^", color="k", ms=4, label="main series (first pressure 0.01)" if k == 0 else None)
+    lines = []
+    for k, (sample, g) in enumerate(low):
+        ax.plot(g.p_star, g.phi, "^", color=f"C{k}", mfc="none", ms=6, label=f"{sample} (first pressure {g.p_star.min():g})")
+        below = g[g.p_star <= eq11["p0"] * (1 + 1e-3)]
+        gap = np.abs(below.phi - eq9(below.p_star.values))
+        lines.append(f"- {sample}: Phi {below.phi.iloc[0]:.4f} at P* = {below.p_star.iloc[0]:g}; from there to P0* = {eq11['p0']:g}, "
+                     f"at most {gap.max():.3f} from Eq. 9 extrapolated ({len(below)} states)")
+    q = np.geomspace(min(g.p_star.min() for _, g in low), 0.3, 60)
+    ax.plot(q, eq9(q), "k-", lw=1, label=f"Eq. 9, Table III (lambda = {eq11['lam']:g}, P0* = {eq11['p0']:g})")
+    ax.axvline(eq11["p0"], color="0.6", ls=":", lw=1, label="P0*, main series (Table III)")
+    ax.set_xscale("log")
+    ax.set_xlabel("P* = a P / F0")
+    ax.set_ylabel("solid fraction Phi")
+    ax.set_title("Type 2 with RR from a lower first pressure (Fig. 12)", fontsize=10)
+    ax.legend(fontsize=7)
+    plotting.save(fig, out / "low_first_pressure.png")
+    return ["The paper (N = 5600, first pressure 0.002): the points lie on the intrinsic curve, Eq. 9 extrapolated below "
+            "P0*, within the error bars.", "", *lines, "", "![low first pressure](low_first_pressure.png)"]

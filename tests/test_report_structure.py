@@ -215,3 +215,25 @@ def test_figs_8_9_take_the_type_2_samples_of_the_papers_size_by_case(tmp_path):
                       ("V0/V* = 95, mu_R/a = 0", "agitated")]
     assert cases.figure_cases(df, tmp_path) == "consolidation_cases.png" and (tmp_path / "consolidation_cases.png").is_file()
     assert cases.figure_cases(df[df["sample"] == "small"], tmp_path) is None
+
+
+def test_fig_12_measures_a_low_first_pressure_sample_against_eq9_extrapolated(tmp_path):
+    """A sample loaded from P* = 0.002 on Eq. 9 (Table III's RR parameters) but 0.004 above it at 0.00475, and one
+    state beyond P0* far from it (not counted): its largest distance is 0.004, over the states up to P0*."""
+    fit = report.eq11_of("mu_R/a=0.005")
+    p = [0.002 * 10 ** (k / 8) for k in range(11)]  # 0.002 ... 0.0267 (10 states), then 0.0356 beyond P0* = 0.0316
+    phi = [1 / cons_eq9(q, fit) for q in p]
+    phi[3] += 0.004
+    phi[-1] = 0.9
+    rows = [summary_row(f"{k:02d}-load-p{q:.4g}", q, f) for k, (q, f) in enumerate(zip(p, phi))]
+    write_sample(tmp_path / "special" / "low", ContactLaw(mur_over_a=0.005), Preparation(kind="type2", first_pressure=0.002), rows, {})
+    write_sample(tmp_path / "series" / "main", ContactLaw(mur_over_a=0.005), Preparation(kind="type2"),
+                 [summary_row("00-load-p0.01", 0.01, 0.52)], {})
+    lines = cases.low_first_pressure(load_samples(tmp_path), fit, tmp_path)
+    assert f"- low: Phi {phi[0]:.4f} at P* = 0.002; from there to P0* = 0.0316, at most 0.004 from Eq. 9 extrapolated (10 states)" in lines
+    assert (tmp_path / "low_first_pressure.png").is_file()
+
+
+def cons_eq9(p, fit):
+    """1/Phi of Eq. 9 by hand: 1/Phi0 - lambda ln(P*/P0*)."""
+    return 1 / fit["phi0"] - fit["lam"] * np.log(p / fit["p0"])
