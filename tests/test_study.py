@@ -116,6 +116,22 @@ def test_a_bad_row_is_refused_before_anything_runs(tmp_path):
     assert not (tmp_path / "out").exists()  # the good row did not start either
 
 
+def test_a_branch_row_with_other_parameters_than_its_source_stops_every_job_of_the_table(reference, tmp_path):
+    """The tiny sample as the source of a branch row whose seed differs: the table's other row is refused too, before
+    anything runs (a branch whose source does not exist yet is its own job's to refuse)."""
+    out, _ = reference
+    table = tmp_path / "branches.table"
+    table.write_text("description kind n seed mur_over_a program p_max unload_from branch_of\n"
+                     "ok 'type1' 40 3 0.005 'consolidation' 0.018 () ''\n"
+                     f"b 'type1' 40 4 0.005 'reload' 0.018 (0.01334,) '{out}'\n"
+                     "later 'type1' 40 3 0.005 'reload' 0.018 (0.01334,) 'not/run/yet'\n")
+    result = run_script(table, tmp_path / "out", timeout=60)
+    assert result.returncode != 0
+    assert (f"branches.table: row 'b': branch_of '{out}' ({out}) has other parameters than this row (preparation.seed)"
+            in result.stderr + result.stdout)
+    assert not (tmp_path / "out").exists()
+
+
 def test_moist_tamping_removes_adhesion_and_unloads_without_cohesion(tmp_path):
     """Section III E at toy size: F0 set to zero under P* = 1, then unloaded one step, to P / K_N = 7.5e-6."""
     import csv

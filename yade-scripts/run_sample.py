@@ -4,7 +4,8 @@
     yade-batch TABLE yade-scripts/run_sample.py     (one job per row; YADE_BATCH=TABLE:LINE)
 
 The whole table is checked first: a bad row anywhere stops every job before any
-simulation.  Output goes to FOLDER, by default results/<table name>/<row description>/
+simulation, and so does a branch row (Loading.branch_of) whose source sample exists
+with other parameters.  Output goes to FOLDER, by default results/<table name>/<row description>/
 (study.py says what is in it).  Rerunning the same command resumes after the last
 finished stage, or from the last pause inside a stage (Loading.pause_interval).
 Exit status 1 with a message if a stage diverges or does not reach equilibrium;
@@ -23,8 +24,8 @@ from pathlib import Path
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 
 from pause import Paused  # noqa: E402
-from study import Study, StudyError, sample_folder  # noqa: E402
-from table import row_or_exit  # noqa: E402
+from study import Study, StudyError, check_branch_sources, sample_folder  # noqa: E402
+from table import check_table, row_or_exit  # noqa: E402
 
 
 #: the exit status of a run stopped by --hours (sysexits.h: temporary failure, try again)
@@ -54,6 +55,7 @@ def main(argv):
     row = row_or_exit(a.table, a.line)
     out = Path(a.out) if a.out else sample_folder(a.table, row)
     try:
+        check_branch_sources(a.table, check_table(a.table), lambda r: out if r.description == row.description else sample_folder(a.table, r))
         Study(row, out).run(until=a.until, deadline=time.time() + 3600 * a.hours)
     except StudyError as e:
         sys.exit(f"error: {e}")

@@ -275,6 +275,32 @@ def newer_parameters(theirs: dict, mine: dict, row: Row) -> list[str] | None:
     return None if set(theirs) - set(mine) else added
 
 
+def branch_mismatch(row: Row, source: Path) -> str | None:
+    """None if a branch row (Loading.branch_of) has the parameters of the sample at `source` (its parameters.json) but
+    for BRANCH_FREE, else what differs, as the end of a sentence whose subject is the source."""
+    def common(p: dict) -> dict:
+        return {**p, "description": "", "loading": {k: v for k, v in p.get("loading", {}).items() if k not in BRANCH_FREE}}
+    theirs, mine = common(json.loads((source / "parameters.json").read_text())), common(parameters(row))
+    if newer_parameters(theirs, mine, row) is not None:
+        return None
+    mine = json.loads(json.dumps(mine))
+    differ = [f"{sec}.{k}" for sec in ("law", "preparation", "loading") for k in sorted(set(mine[sec]) | set(theirs.get(sec, {})))
+              if mine[sec].get(k, "absent") != theirs.get(sec, {}).get(k, "absent")]
+    return (f"has other parameters than this row ({', '.join(differ)}); a branch may differ from it only in "
+            f"loading.{', loading.'.join(BRANCH_FREE)}")
+
+
+def check_branch_sources(table, rows: list[Row], folder_of) -> None:
+    """Refuse a table whose branch rows (Loading.branch_of) have other parameters than their source samples, where
+    those exist (folder_of(row): the row's folder, from which branch_of is resolved): StudyError naming the row, so
+    that a bad row stops every job before any simulation, as table.check_table does for the rows themselves.  A source
+    not there yet, or not finished, is refused by the branch's own job (Study._borrow)."""
+    for row in rows:
+        source = row.loading.branch_source(folder_of(row))
+        if source is not None and (source / "parameters.json").is_file() and (differ := branch_mismatch(row, source)) is not None:
+            raise StudyError(f"{table}: row {row.description!r}: branch_of {row.loading.branch_of!r} ({source}) {differ}")
+
+
 def append_row(path: Path, row: dict, columns=()) -> None:
     """Append a row to a csv file (floats written exactly, by repr), `columns` first; a file written with other columns
     (by an older version) is rewritten with the union, its rows kept."""
@@ -350,16 +376,8 @@ class Study:
         src, what = self.source, f"branch_of {self.row.loading.branch_of!r} ({self.source})"
         if not ((src / "parameters.json").is_file() and (src / "stages.json").is_file()):
             raise StudyError(f"{what}: no sample there (no parameters.json and stages.json)")
-
-        def common(p: dict) -> dict:
-            return {**p, "description": "", "loading": {k: v for k, v in p.get("loading", {}).items() if k not in BRANCH_FREE}}
-        theirs, mine = common(json.loads((src / "parameters.json").read_text())), common(parameters(self.row))
-        if newer_parameters(theirs, mine, self.row) is None:
-            mine = json.loads(json.dumps(mine))
-            differ = [f"{sec}.{k}" for sec in ("law", "preparation", "loading") for k in sorted(set(mine[sec]) | set(theirs.get(sec, {})))
-                      if mine[sec].get(k, "absent") != theirs.get(sec, {}).get(k, "absent")]
-            raise StudyError(f"{what} has other parameters than this row ({', '.join(differ)}); a branch may differ from it "
-                             f"only in loading.{', loading.'.join(BRANCH_FREE)}")
+        if (differ := branch_mismatch(self.row, src)) is not None:
+            raise StudyError(f"{what} {differ}")
         plan = {s["stage"]: s["parent"] for s in json.loads((src / "stages.json").read_text())}
         shared: list[str] = []
         for s in self.stages:  # a chain from the first stage: the same name after the same (shared) parent
