@@ -65,9 +65,23 @@ t0=$(date +%s)
 # Configure every time: cheap, and it picks up added or removed plugin files.
 (cd "$build" && cmake "$src" "${flags[@]}" > "$work/cmake.log" 2>&1) \
     || { tail -30 "$work/cmake.log" >&2; echo "build-yade: cmake failed, see $work/cmake.log" >&2; exit 1; }
-(cd "$build" && make -j"$jobs" install > "$work/make.log" 2>&1) \
+# Install into a staging copy, then move each file that changed into the prefix by a rename: a run of the
+# installed YADE keeps the (unlinked) libraries it has loaded, where an install in place would rewrite the
+# pages it is executing (CMake writes over an installed file), so a rebuild is safe while studies run.
+stage="$work/stage"
+(cd "$build" && make -j"$jobs" install DESTDIR="$stage" > "$work/make.log" 2>&1) \
     || { grep -B2 -A12 -m3 "error" "$work/make.log" >&2 || tail -40 "$work/make.log" >&2;
          echo "build-yade: make failed, see $work/make.log" >&2; exit 1; }
+moved=0
+while IFS= read -r -d '' f; do
+    from="$stage$prefix/$f" to="$prefix/$f"
+    if [ -L "$from" ]; then [ -L "$to" ] && [ "$(readlink "$from")" = "$(readlink "$to")" ] && continue
+    else cmp -s "$from" "$to" && continue; fi
+    mkdir -p "$(dirname "$to")"
+    cp -a "$from" "$to.new.$$" && mv -f "$to.new.$$" "$to"
+    moved=$((moved + 1))
+done < <(cd "$stage$prefix" && find . \( -type f -o -type l \) -printf '%P\0')
+echo "build-yade: $moved installed files changed" >&2
 # Stamp the install with its plugin's provenance, which the study records beside every stage: the revision
 # of the clone it was built from ('+dirty' if custom-law-cpp differed from it) and the hash of the plugin
 # sources compiled in (sha256 of custom-law-cpp/*.cpp and *.hpp concatenated in C-locale name order), which
@@ -77,6 +91,6 @@ git -C "$root" diff --quiet HEAD -- custom-law-cpp 2>/dev/null || rev="$rev+dirt
 sources=$(cd "$here" && ls *.cpp *.hpp | LC_ALL=C sort)
 sha=$(cd "$here" && cat $sources | sha256sum | cut -c1-16)
 mkdir -p "$prefix/share"
-printf '%s %s\n' "$rev" "$sha" > "$prefix/share/cohesive-plugin-build"
+printf '%s %s\n' "$rev" "$sha" > "$prefix/share/cohesive-plugin-build.new" && mv -f "$prefix/share/cohesive-plugin-build.new" "$prefix/share/cohesive-plugin-build"
 echo "build-yade: YADE with plugin installed in $prefix ($(( $(date +%s) - t0 )) s)" >&2
 ccache -s 2>/dev/null | grep -iE "hits|misses" | head -3 >&2 || true

@@ -58,9 +58,15 @@ def force_scale(f0: float, pressure: float, a: float = 1.0) -> float:
 def residuals(forces, moments, stress_diagonal, pressure, kinetic_per_grain, f0, a=1.0) -> Residuals:
     """forces (N, 2), moments (N,), stress_diagonal (sigma_1, sigma_2), all 2D, compression positive."""
     forces = np.asarray(forces, dtype=float)
+    return from_maxima(float(np.sqrt((forces**2).sum(axis=1)).max()) if len(forces) else 0.0,
+                       float(np.abs(moments).max()) if len(moments) else 0.0, stress_diagonal, pressure, kinetic_per_grain, f0, a)
+
+
+def from_maxima(force, moment, stress_diagonal, pressure, kinetic_per_grain, f0, a=1.0) -> Residuals:
+    """The residuals from the largest net force |(F_x, F_y)| and moment |M_z| over the disks (residuals' first two)."""
     return Residuals(
-        force=float(np.sqrt((forces**2).sum(axis=1)).max()) if len(forces) else 0.0,
-        moment=float(np.abs(moments).max()) if len(moments) else 0.0,
+        force=float(force),
+        moment=float(moment),
         stress=float(np.abs(np.asarray(stress_diagonal, dtype=float) - pressure).max()),
         kinetic=float(kinetic_per_grain),
         f1=force_scale(f0, pressure, a),

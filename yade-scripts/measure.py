@@ -1,19 +1,22 @@
 """What the compression program measures on the current scene (run inside yade).
 
-Cheap enough to call every few thousand steps: one pass over the bodies and one
-over the interactions, in Python.  Stresses are 2D (force per unit length),
-compression positive; the kinetic energy counts velocities relative to the
-cell's affine field (the part the paper's criterion is about, section II D 1).
+The equilibrium check's measures (net loads, kinetic energy, the drift and free
+spins it removes) are the plugin's PlanarMeasure, one C++ pass each: in Python
+they took 30 ms a check at N = 1400, 15 % of a cohesionless stage at its
+highest pressures (tests/test_planar_measure.py holds their definitions in
+Python and compares).  Stresses are 2D (force per unit length), compression
+positive; the kinetic energy counts velocities relative to the cell's affine
+field (the part the paper's criterion is about, section II D 1).
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from yade import O
+from yade import O, PlanarMeasure
 
 import scene
-from equilibrium import Residuals, residuals
+from equilibrium import Residuals, from_maxima
 
 
 def disks():
@@ -27,53 +30,30 @@ def solid_fraction() -> float:
 
 
 def kinetic_energy_per_grain() -> float:
-    """(1/N) sum (m |v - L x|^2 / 2 + I omega^2 / 2), L = O.cell.velGrad."""
-    grad = O.cell.velGrad
-    e = 0.0
-    bs = disks()
-    for b in bs:
-        s = b.state
-        u = s.vel - grad * s.pos
-        e += 0.5 * s.mass * (u[0] ** 2 + u[1] ** 2) + 0.5 * s.inertia[2] * s.angVel[2] ** 2
-    return e / len(bs)
+    """(1/N) sum (m |v - L x|^2 / 2 + I omega^2 / 2), L = O.cell.velGrad (PlanarMeasure)."""
+    return PlanarMeasure.kineticEnergyPerGrain()
 
 
 def remove_drift() -> None:
-    """Subtract the mass-weighted mean of v - L x from every velocity: a Galilean boost.
+    """Subtract the mass-weighted mean of v - L x from every velocity: a Galilean boost (PlanarMeasure).
 
     Nothing damps a uniform drift of a periodic packing (forces depend on relative
     motion only), and YADE adds dL x to the velocities whenever the cell's velocity
     gradient L changes, which gives the packing momentum when its centre of mass is
     not at the origin; the drift alone would break the kinetic-energy criterion.
     """
-    grad = O.cell.velGrad
-    states = [b.state for b in disks()]
-    m = sum(s.mass for s in states)
-    drift = sum(((s.vel - grad * s.pos) * s.mass for s in states), type(grad * states[0].pos)()) / m
-    drift[2] = 0.0
-    for s in states:
-        s.vel = s.vel - drift
+    PlanarMeasure.removeDrift()
 
 
 def stop_free_spins() -> int:
-    """Set to zero the spin of every disk without any interaction; returns how many.
+    """Set to zero the spin of every disk without any interaction; returns how many (PlanarMeasure).
 
     Nothing damps the spin of a rattler in free flight (no contact, no force), and
     in cohesionless packings with RR it alone kept the kinetic energy at 40 times the
     tolerance (N = 1400: 254 contactless disks, their spin all of the kinetic energy).
     The spin of such a disk enters no force until it touches a neighbour.
     """
-    engaged = set()
-    for i in O.interactions:
-        if i.isReal:
-            engaged.add(i.id1)
-            engaged.add(i.id2)
-    stopped = 0
-    for b in disks():
-        if b.id not in engaged and b.state.angVel[2] != 0:
-            b.state.angVel = type(b.state.angVel)(0, 0, 0)
-            stopped += 1
-    return stopped
+    return PlanarMeasure.stopFreeSpins()
 
 
 def net_loads(ids) -> tuple[np.ndarray, np.ndarray]:
@@ -85,9 +65,9 @@ def net_loads(ids) -> tuple[np.ndarray, np.ndarray]:
 
 def current_residuals(pressure: float, f0: float) -> Residuals:
     """The four equilibrium residuals of section II D 1 at the 2D pressure `pressure`."""
-    forces, moments = net_loads([b.id for b in disks()])
+    force, moment = PlanarMeasure.netLoadMaxima()
     s = scene.stress_2d()
-    return residuals(forces, moments, (s[0][0], s[1][1]), pressure, kinetic_energy_per_grain(), f0)
+    return from_maxima(force, moment, (s[0][0], s[1][1]), pressure, kinetic_energy_per_grain(), f0)
 
 
 def coordination() -> dict:
