@@ -232,12 +232,13 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
 
 def strain_jumps(df: pd.DataFrame, eq11: dict, out: Path | None = None, p_top: float = 1.334) -> list[str]:
     """How jerky the consolidation is against N (section VI: the strain jumps should shrink as N grows): the step strains
-    (jumps.step_strains) of the loading from eq11's P0* to p_top of type 2 samples with the main series' RR and numerics,
+    (jumps.step_strains) of the loading from eq11's P0* to p_top of type 2 samples with the main series' RR and numerics
+    (not branches),
     their largest share and coefficient of variation (jumps.jerkiness) by N, against the same measures of the paper's
     smooth Eq. 11 curve (eq11: phi0, lam, alpha, p1, p0 of Table III) on the same ladder.  With out, also the figure
     out/strain_jumps.png."""
     rows, curves = [], []
-    for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample") if len(df) else []:
+    for (_, sample), g in df[(df.kind == "type2") & (df.mur_over_a == 0.005) & (df.source == "")].groupby(["study", "sample"]) if len(df) else []:
         if not main_series_numerics(parameters(g.folder.iloc[0])):
             continue
         loads = g[g.branch == "load"]
