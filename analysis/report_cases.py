@@ -140,3 +140,48 @@ def low_first_pressure(df: pd.DataFrame, eq11: dict, out: Path) -> list[str]:
     plotting.save(fig, out / "low_first_pressure.png")
     return ["The paper (N = 5600, first pressure 0.002): the points lie on the intrinsic curve, Eq. 9 extrapolated below "
             "P0*, within the error bars.", "", *lines, "", "![low first pressure](low_first_pressure.png)"]
+
+
+#: the pressures at which Fig. 6's table compares type 1 with type 2, and the RR levels of the main series (Table II)
+TYPES_AT = (0.01, 0.1, 1.0, 13.34)
+MAIN_MUR = (0.0, 0.005)
+
+
+def types(df: pd.DataFrame, out: Path) -> list[str]:
+    """Fig. 6: type 1 against type 2 samples of the paper's size and the main preparation, with and without RR (MAIN_MUR): Phi
+    against P*, and for each type 1 sample its Phi minus the mean Phi of the type 2 samples of the same RR, on the
+    loading branch at the pressures TYPES_AT (the paper: once compacted, the difference is smaller than the sample to
+    sample rms fluctuation)."""
+    sel = (df[df.kind.isin(["type1", "type2"]) & (df.n == PAPER_N) & df.main_prep & (df.p_star > 0) & df.mur_over_a.isin(MAIN_MUR)]
+           if len(df) else df)
+    if not len(sel) or sel[sel.kind == "type1"].empty:
+        return ["missing (no type 1 sample of N = 1400 yet)"]
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    colours = {("type1", 0.0): "C0", ("type1", 0.005): "C1", ("type2", 0.0): "C2", ("type2", 0.005): "C3"}
+    seen = set()
+    for (kind, mur, sample), g in sel.groupby(["kind", "mur_over_a", "sample"]):
+        label = f"{kind.replace('type', 'type ')}, mu_R/a = {mur:g}"
+        draw_cycle(ax, g, "phi", colours[kind, mur], None if (kind, mur) in seen else label)
+        seen.add((kind, mur))
+    ax.set_xscale("log")
+    ax.set_xlabel("P* = a P / F0")
+    ax.set_ylabel("solid fraction Phi")
+    ax.set_title(f"Type 1 against type 2, N = {PAPER_N} (Fig. 6)", fontsize=10)
+    ax.legend(fontsize=7)
+    plotting.save(fig, out / "types.png")
+    loads = sel[sel.branch == "load"]
+    lines = ["| type 1 sample | mu_R/a | type 2 samples | " + " | ".join(f"Phi1 - Phi2 at P* = {p:g}" for p in TYPES_AT) + " |",
+             "|---|---|---|" + "---|" * len(TYPES_AT)]
+    for (mur, sample), g in loads[loads.kind == "type1"].groupby(["mur_over_a", "sample"]):
+        two = loads[(loads.kind == "type2") & (loads.mur_over_a == mur)]
+        cells = []
+        for p in TYPES_AT:
+            one, other = g[np.isclose(g.p_star, p, rtol=1e-3)], two[np.isclose(two.p_star, p, rtol=1e-3)]
+            if one.empty or other.empty:
+                cells.append("missing")
+                continue
+            spread = f" (type 2 spread {other.phi.std(ddof=1):.3f})" if len(other) > 1 else ""
+            cells.append(f"{one.phi.iloc[0] - other.phi.mean():+.3f}{spread}")
+        lines.append(f"| {sample} | {mur:g} | {two['sample'].nunique()} | " + " | ".join(cells) + " |")
+    return ["The paper: type 1 samples, denser at first, bear larger pressures before they compact; then their curve is very "
+            "close to type 2's, within the sample-to-sample fluctuation.", "", *lines, "", "![types](types.png)"]

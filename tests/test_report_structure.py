@@ -237,3 +237,21 @@ def test_fig_12_measures_a_low_first_pressure_sample_against_eq9_extrapolated(tm
 def cons_eq9(p, fit):
     """1/Phi of Eq. 9 by hand: 1/Phi0 - lambda ln(P*/P0*)."""
     return 1 / fit["phi0"] - fit["lam"] * np.log(p / fit["p0"])
+
+
+def test_fig_6_compares_type_1_with_the_mean_type_2_of_the_same_rr(tmp_path):
+    """Type 1 0.2 above type 2 at P* = 0.01 and on it at 1; two type 2 samples of the same RR (their mean and spread),
+    one of another RR level (mu_R/a = 0.05, left out)."""
+    def rows(phis):
+        return [summary_row(f"{k:02d}-load-p{p:g}", p, f) for k, (p, f) in enumerate(zip((0.01, 0.1, 1.0), phis))]
+    law = ContactLaw(mur_over_a=0.005)
+    write_sample(tmp_path / "series" / "t1", law, Preparation(kind="type1"), rows((0.70, 0.70, 0.74)), {})
+    write_sample(tmp_path / "series" / "t2a", law, Preparation(kind="type2", seed=1), rows((0.49, 0.60, 0.73)), {})
+    write_sample(tmp_path / "series" / "t2b", law, Preparation(kind="type2", seed=2), rows((0.51, 0.62, 0.75)), {})
+    write_sample(tmp_path / "special" / "t2big", ContactLaw(mur_over_a=0.05, kr_over_kn_a2=1e-2), Preparation(kind="type2", seed=3),
+                 rows((0.30, 0.30, 0.30)), {})
+    lines = cases.types(load_samples(tmp_path), tmp_path)
+    spread = np.std([0.49, 0.51], ddof=1)
+    assert (f"| t1 | 0.005 | 2 | +0.200 (type 2 spread {spread:.3f}) | +0.090 (type 2 spread {spread:.3f}) | "
+            f"+0.000 (type 2 spread {spread:.3f}) | missing |") in lines
+    assert (tmp_path / "types.png").is_file()
