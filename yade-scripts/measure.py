@@ -2,8 +2,8 @@
 
 The equilibrium check's measures (net loads, kinetic energy, the drift and free
 spins it removes) are the plugin's PlanarMeasure, one C++ pass each: in Python
-they took 30 ms a check at N = 1400, 15 % of a cohesionless stage at its
-highest pressures (tests/test_planar_measure.py holds their definitions in
+they took 11-30 ms a check at N = 1400, up to 18 % of a cohesionless stage at
+its highest pressures (tests/test_planar_measure.py holds their definitions in
 Python and compares).  Stresses are 2D (force per unit length), compression
 positive; the kinetic energy counts velocities relative to the cell's affine
 field (the part the paper's criterion is about, section II D 1).
