@@ -214,7 +214,8 @@ def source_rows(df: pd.DataFrame, g: pd.DataFrame) -> pd.DataFrame:
 
 
 def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
-    """Section III E: F0 set to zero at the top pressure, then unloaded to P / K_N = 1e-5."""
+    """Section III E: F0 set to zero at the top pressure, at once or through the fractions of Loading.tamp_fractions
+    (each state's Phi and the contacts lost and created since the one before), then unloaded to P / K_N = 1e-5."""
     lines = []
     for sample, g in df[df.program == "moist_tamping"].groupby("sample"):
         tamp = g[g.branch == "tamp"]
@@ -225,7 +226,12 @@ def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
             lines.append(f"- {sample}: missing ({'its loading is missing' if top.empty else 'not tamped yet'})")
             continue
         ref = paper("Phi", f"cohesionless {'RR' if g.rr.iloc[0] else 'noRR'} P/K_N=1e-5")[0]
-        a, b = top.iloc[-1], tamp.iloc[0]
+        off = tamp[tamp.f0 == 0]
+        if off.empty:
+            lines.append(f"- {sample}: missing (F0 not set to zero yet)")
+            continue
+        a, b = top.iloc[-1], off.iloc[0]
+        steps = [a, *(r for _, r in tamp[tamp.f0 > 0].iterrows()), b]
         lines += [f"- {sample}" + (f" (a branch of {Path(a.folder).parent.name}/{Path(a.folder).name})" if g.source.iloc[0] else "") + ":",
                   f"  - Phi {a.phi:.4f} at P* = {a.p_star:.4g} (Phi_max {top.phi.max():.4f}), {b.phi:.4f} once F0 = 0, "
                   f"{tamp.phi.iloc[-1]:.4f} at P / K_N = {tamp.p_over_kn.iloc[-1]:.3g} ({tamp.stage.iloc[-1]}); cohesionless "
@@ -241,6 +247,15 @@ def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
                       f"  - contacts at P* = {a.p_star:.4g} whose forces no cohesionless contact bears (forces.unbearable_without_adhesion: "
                       f"the bounds on the whole normal force N): {100 * u['any']:.0f} % ({100 * u['tensile']:.0f} % tensile, "
                       f"{100 * u['sliding']:.0f} % beyond mu N, {100 * u['rolling']:.0f} % beyond mu_R N)"]
+        if len(steps) > 2:  # a gradual removal: each state against the one before
+            parts = []
+            for r0, r1 in zip(steps, steps[1:]):
+                if not (state_path(r0).is_file() and state_path(r1).is_file()):
+                    parts.append(f"F0 = {r1.f0:g}: Phi {r1.phi:.4f}")
+                    continue
+                c = contacts.changes(state_file.load(state_path(r0)), state_file.load(state_path(r1)))
+                parts.append(f"F0 = {r1.f0:g}: Phi {r1.phi:.4f}, {c['destroyed']} lost, {c['created']} created")
+            lines.append(f"  - F0 removed in {len(steps) - 1} steps at P* = {a.p_star:.4g} (units of the initial F0): " + "; ".join(parts))
     return lines or ["- missing (no moist-tamping sample yet)"]
 
 

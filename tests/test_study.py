@@ -151,6 +151,20 @@ def test_moist_tamping_removes_adhesion_and_unloads_without_cohesion(tmp_path):
     assert all(i.phys.f0 == 0 for i in O.interactions if i.isReal) and O.materials[0].f0 == 0
 
 
+def test_a_gradual_moist_tamping_equilibrates_at_each_fraction_of_f0(tmp_path):
+    """Loading.tamp_fractions: F0 halved, equilibrated under P* = 1, then set to zero; the same stages after it."""
+    import csv
+
+    p_end = 1e-5 / 10 ** (1 / 8)
+    row = Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3, first_pressure=1.0),
+              Loading(program="moist_tamping", p_max=1.0, tamped_pressure=p_end, tamp_fractions=(0.5,)), "gradual")
+    Study(row, tmp_path, log=lambda *a: None).run()
+    rows = list(csv.DictReader(open(tmp_path / "summary.csv")))
+    assert [r["stage"] for r in rows] == ["00-load-p1", "01-tamp-f0x0.5", "02-tamp-f0off", "03-tamp-p7.499e-06"]
+    assert [float(r["f0"]) for r in rows] == [1.0, 0.5, 0.0, 0.0] and all(r["equilibrated"] == "True" for r in rows)
+    assert float(rows[1]["f1"]) == pytest.approx(1.0, rel=1e-9)  # F1 = max(F0, P a) = P a at P* = 1
+
+
 def reload_row(description, **loading):
     """The tiny sample unloaded from P* = 0.0133 to 0.01 and reloaded to 0.0178 (Fig. 13's path 5, at toy size)."""
     return Row(ContactLaw(mur_over_a=0.005), Preparation(kind="type1", n=40, seed=3),

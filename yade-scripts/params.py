@@ -203,6 +203,11 @@ class Loading:
     p_factor        pressure ratio of two successive steps (10^(1/8)).
     unload_from     reload only: pressures (on the loading ladder) where branches start.
     tamped_pressure moist_tamping only: the final P / K_N of the unloading.
+    tamp_fractions  moist_tamping only: F0 / F0_initial of the states the adhesion goes
+                      through on its way to zero, each equilibrated at p_max before the
+                      next (decreasing, in (0, 1)); () sets F0 to zero at once, as the
+                      paper does (section III E).  Not in the paper: whether a gradual
+                      removal moves the packing less.
     branch_of       a sample whose stages this one shares, or "" for none: the stages
                       of this program that are also stages of that sample's (the same
                       name after the same parent: the loading of a moist_tamping or a
@@ -210,8 +215,8 @@ class Loading:
                       folder, not run again, and must all be done there; only the
                       stages after them run in this row's folder.  Its parameters must
                       be this row's but for those of the stages that follow (program,
-                      p_max, unload_from, tamped_pressure, pause_interval,
-                      max_stage_time; study.BRANCH_FREE).
+                      p_max, unload_from, tamped_pressure, tamp_fractions,
+                      pause_interval, max_stage_time; study.BRANCH_FREE).
                       A folder, relative to the parent of this row's
                       (results/<table>/): a sample of the same table ('t2RR-s1'), of
                       another ('../series-n1400/t2RR-s1'), or absolute.
@@ -301,6 +306,7 @@ class Loading:
     p_factor: float = P_FACTOR
     unload_from: tuple = ()
     tamped_pressure: float = 1e-5
+    tamp_fractions: tuple = ()
     branch_of: str = ""
     i_a: float = 0.05
     dt_safety: float = DT_SAFETY
@@ -332,6 +338,11 @@ class Loading:
                f"unload_from must be a tuple of pressures > 0, got {self.unload_from!r}")
         object.__setattr__(self, "unload_from", tuple(self.unload_from))
         _check(self.tamped_pressure > 0, f"tamped_pressure must be > 0, got {self.tamped_pressure}")
+        fractions = self.tamp_fractions
+        _check(isinstance(fractions, (tuple, list)) and all(isinstance(f, (int, float)) and 0 < f < 1 for f in fractions)
+               and all(a > b for a, b in zip(fractions, fractions[1:])),
+               f"tamp_fractions must be a decreasing tuple of fractions in (0, 1), got {fractions!r}")
+        object.__setattr__(self, "tamp_fractions", tuple(float(f) for f in fractions))
         _check(isinstance(self.branch_of, str), f"branch_of must be a folder name (a string), got {self.branch_of!r}")
         _check(0 < self.i_a <= 1, f"i_a must be in (0, 1], got {self.i_a}")
         _check(0 < self.dt_safety <= 0.3, f"dt_safety must be in (0, 0.3] (the guard's limit), got {self.dt_safety}")
@@ -391,6 +402,7 @@ def check_consistent(law: ContactLaw, prep: Preparation, loading: Loading | None
         _check(p_max >= prep.first_pressure, f"p_max ({p_max}) is below first_pressure ({prep.first_pressure})")
         _check(loading.program != "moist_tamping" or law.cohesive, "program 'moist_tamping' needs a cohesive material")
         _check(loading.program == "reload" or not loading.unload_from, "unload_from is only used by program 'reload'")
+        _check(loading.program == "moist_tamping" or not loading.tamp_fractions, "tamp_fractions is only used by program 'moist_tamping'")
         ladder = pressure_ladder(prep.first_pressure, p_max, loading.p_factor)
         for p in loading.unload_from:
             _check(any(abs(p / q - 1) < 1e-3 for q in ladder),

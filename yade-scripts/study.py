@@ -90,7 +90,7 @@ class Stage:
 #: the loading parameters that only the stages after a branch point use (p_max: where the loading stops; the shared
 #: stages are the same name, pressure included, after the same parent): a branch (Loading.branch_of) may differ from
 #: the sample it shares its first stages with in these alone
-BRANCH_FREE = ("program", "p_max", "unload_from", "tamped_pressure", "branch_of", "pause_interval", "max_stage_time")
+BRANCH_FREE = ("program", "p_max", "unload_from", "tamped_pressure", "tamp_fractions", "branch_of", "pause_interval", "max_stage_time")
 
 
 class StudyError(RuntimeError):
@@ -151,15 +151,21 @@ def stages(row: Row, folder: Path = Path(".")) -> list[Stage]:
     elif loading.program == "moist_tamping":
         p_top = ladder[-1]
 
-        def adhesion_off(pauses):
-            if not pauses.resuming:
-                set_adhesion(0.0)
-            return compression.equilibrate(p_top, loading, "F0 = 0", pauses=pauses)
-        add(f"{top + 1:02d}-tamp-f0off", "tamp", adhesion_off)
+        def adhesion_to(fraction, label):
+            def action(pauses):
+                if not pauses.resuming:
+                    set_adhesion(fraction * law.f0)
+                return compression.equilibrate(p_top, loading, label, pauses=pauses)
+            return action
+        k = top + 1
+        for fraction in loading.tamp_fractions:  # a gradual removal (not in the paper), then F0 = 0
+            add(f"{k:02d}-tamp-f0x{fraction:g}", "tamp", adhesion_to(fraction, f"F0 = {fraction:g} F0_initial"))
+            k += 1
+        add(f"{k:02d}-tamp-f0off", "tamp", adhesion_to(0.0, "F0 = 0"))
         # from here P / K_N: the same ratio steps down to tamped_pressure
         rungs = [q / law.kappa for q in pressure_ladder(loading.tamped_pressure * law.kappa, p_top, loading.p_factor)]
         down = [q for q in reversed(rungs) if q < p_top / law.kappa * (1 - 1e-3)]
-        for k, q in enumerate(down, start=top + 2):
+        for k, q in enumerate(down, start=k + 1):
             add(_name(k, "tamp", q), "tamp",
                 (lambda pauses, q=q, k=k: compression.equilibrate(q * law.kappa, loading, _name(k, "tamp", q), pauses=pauses)))
     elif loading.program == "reload":
