@@ -256,6 +256,12 @@ def moist_tamping(df: pd.DataFrame, paper) -> list[str]:
                 c = contacts.changes(state_file.load(state_path(r0)), state_file.load(state_path(r1)))
                 parts.append(f"F0 = {r1.f0:g}: Phi {r1.phi:.4f}, {c['destroyed']} lost, {c['created']} created")
             lines.append(f"  - F0 removed in {len(steps) - 1} steps at P* = {a.p_star:.4g} (units of the initial F0): " + "; ".join(parts))
+        if len(off) > 1:  # from F0 = 0 down: the unloading without adhesion, and the step that compacts it most
+            d = off.phi.diff().iloc[1:]
+            k = int(d.values.argmax())
+            most = (f"its largest compaction, P / K_N = {off.p_over_kn.iloc[k]:.4g} -> {off.p_over_kn.iloc[k + 1]:.4g}: {d.iloc[k]:+.4f}"
+                    if d.iloc[k] > 0 else "no step compacts it")
+            lines.append(f"  - unloaded without adhesion: Phi {off.phi.iloc[0]:.4f} -> {off.phi.iloc[-1]:.4f}; {most}")
     return lines or ["- missing (no moist-tamping sample yet)"]
 
 

@@ -260,19 +260,20 @@ def test_fig_6_compares_type_1_with_the_mean_type_2_of_the_same_rr(tmp_path):
 
 def test_a_gradual_moist_tamping_lists_each_fraction_with_its_contact_changes(tmp_path):
     """Loading.tamp_fractions: F0 halved (no contact lost), then zero (4 of the 32 lost): each state against the one
-    before, and the whole removal against the loading's top."""
+    before, and the whole removal against the loading's top; the unloading after it compacts the packing by 0.0019."""
     law, prep = ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=400, seed=1)
     a = lattice_state(n_side=4)
     b = State(dict(a.arrays, contact=np.arange(len(a.ids)) >= 4), {})
     rows = [summary_row("00-load-p10", 10, 0.78),
             summary_row("01-tamp-f0x0.5", 10, 0.7805, branch="tamp", f0=0.5),
-            summary_row("02-tamp-f0off", 1e-4, 0.7811, branch="tamp", f0=0.0),
-            dict(summary_row("03-tamp-p1e-05", 1e-5, 0.7809, branch="tamp", f0=0.0), p_over_kn=1e-5)]
+            dict(summary_row("02-tamp-f0off", 1e-4, 0.7811, branch="tamp", f0=0.0), p_over_kn=1e-4),
+            dict(summary_row("03-tamp-p1e-05", 1e-5, 0.7830, branch="tamp", f0=0.0), p_over_kn=1e-5)]
     write_sample(tmp_path / "series" / "gradual", law, prep, rows, {"00-load-p10": a, "01-tamp-f0x0.5": a, "02-tamp-f0off": b},
                  loading=Loading(program="moist_tamping", p_max=10, tamp_fractions=(0.5,)))
     lines = structure.moist_tamping(load_samples(tmp_path), report.paper)
-    assert "  - Phi 0.7800 at P* = 10 (Phi_max 0.7800), 0.7811 once F0 = 0, 0.7809 at P / K_N = 1e-05 (03-tamp-p1e-05); " \
+    assert "  - Phi 0.7800 at P* = 10 (Phi_max 0.7800), 0.7811 once F0 = 0, 0.7830 at P / K_N = 1e-05 (03-tamp-p1e-05); " \
            "cohesionless samples compressed directly: 0.805 (paper, Table II)" in lines
     assert any(l.startswith("  - when F0 goes to zero: of 32 contacts 28 kept, 4 lost, 0 created") for l in lines)
     assert ("  - F0 removed in 2 steps at P* = 10 (units of the initial F0): F0 = 0.5: Phi 0.7805, 0 lost, 0 created; "
             "F0 = 0: Phi 0.7811, 4 lost, 0 created") in lines
+    assert "  - unloaded without adhesion: Phi 0.7811 -> 0.7830; its largest compaction, P / K_N = 0.0001 -> 1e-05: +0.0019" in lines
