@@ -16,7 +16,7 @@ import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
-from report_numerics import main_series_numerics  # noqa: E402
+from report_numerics import main_series_samples  # noqa: E402
 from samples import parameters  # noqa: E402
 from params import Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
 
@@ -34,11 +34,9 @@ def draw_cycle(ax, g: pd.DataFrame, y: str, colour, label: str | None) -> None:
 
 
 def figure_against_n(every: pd.DataFrame, eq11: dict, out: Path) -> str | None:
-    """Fig. 5: Phi against P* of the type 2 samples with the main series' RR and numerics (branches left out: their
-    loading is their source's), a colour per N, with the paper's Eq. 11 fit (eq11: consolidation.eq11's keywords)."""
-    sel = every[(every.kind == "type2") & (every.mur_over_a == 0.005) & (every.p_star > 0) & (every.source == "")] if len(every) else every
-    picked = [(int(g.n.iloc[0]), s, g) for (_, s), g in sel.groupby(["study", "sample"])
-              if main_series_numerics(parameters(g.folder.iloc[0]))] if len(sel) else []
+    """Fig. 5: Phi against P* of report_numerics.main_series_samples, a colour per N, with the paper's Eq. 11 fit (eq11:
+    consolidation.eq11's keywords)."""
+    picked = [(int(g.n.iloc[0]), s, g[g.p_star > 0]) for s, g in main_series_samples(every) if (g.p_star > 0).any()]
     if not picked:
         return None
     sizes = sorted({n for n, *_ in picked})

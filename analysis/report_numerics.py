@@ -196,15 +196,20 @@ def main_series_numerics(params: dict, free: tuple = ()) -> bool:
             and all(params["loading"].get(k) == getattr(loading0, k) for k in DEFAULT_NUMERICS if k not in free))
 
 
+def main_series_samples(df: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
+    """(sample, its stage rows) of every type 2 sample with the main series' RR and numerics (main_series_numerics), in
+    study and sample order; branches left out (Loading.branch_of: their loading is their source's)."""
+    sel = df[(df.kind == "type2") & (df.mur_over_a == 0.005) & (df.source == "")] if len(df) else df
+    return [(sample, g) for (_, sample), g in sel.groupby(["study", "sample"]) if main_series_numerics(parameters(g.folder.iloc[0]))] if len(sel) else []
+
+
 def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
     """How the work to equilibrium grows with N (issue 6): type 2 samples with the main series' RR (mu_R/a = 0.005)
     and every numerical setting at its default, the steps and simulated time of their loading stages from P* = 0.01
     to p_top, and of their preparation (aggregation, P = 0); with three sizes or more, the power laws N^b of the
     loading's steps and simulated time (power_law)."""
     rows = []
-    for sample, g in df[(df.kind == "type2") & (df.mur_over_a == 0.005)].groupby("sample") if len(df) else []:
-        if not main_series_numerics(parameters(g.folder.iloc[0])):
-            continue
+    for sample, g in main_series_samples(df):
         loads = g[(g.branch == "load") & (g.p_star <= p_top * 1.001)]
         prep = g[g.branch == "prep"]
         if not len(loads) or loads.p_star.max() < p_top * 0.999:
@@ -232,15 +237,11 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
 
 def strain_jumps(df: pd.DataFrame, eq11: dict, out: Path | None = None, p_top: float = 1.334) -> list[str]:
     """How jerky the consolidation is against N (section VI: the strain jumps should shrink as N grows): the step strains
-    (jumps.step_strains) of the loading from eq11's P0* to p_top of type 2 samples with the main series' RR and numerics
-    (not branches),
-    their largest share and coefficient of variation (jumps.jerkiness) by N, against the same measures of the paper's
-    smooth Eq. 11 curve (eq11: phi0, lam, alpha, p1, p0 of Table III) on the same ladder.  With out, also the figure
-    out/strain_jumps.png."""
+    (jumps.step_strains) of the loading from eq11's P0* to p_top of main_series_samples, their largest share and
+    coefficient of variation (jumps.jerkiness) by N, against the same measures of the paper's smooth Eq. 11 curve
+    (eq11: phi0, lam, alpha, p1, p0 of Table III) on the same ladder.  With out, also the figure out/strain_jumps.png."""
     rows, curves = [], []
-    for (_, sample), g in df[(df.kind == "type2") & (df.mur_over_a == 0.005) & (df.source == "")].groupby(["study", "sample"]) if len(df) else []:
-        if not main_series_numerics(parameters(g.folder.iloc[0])):
-            continue
+    for sample, g in main_series_samples(df):
         loads = g[g.branch == "load"]
         if not len(loads) or loads.p_star.max() < p_top * 0.999:
             continue  # not loaded that far yet
