@@ -39,31 +39,36 @@ def periodic_labels(void: np.ndarray) -> tuple[np.ndarray, int]:
     return compact.reshape(-1)[lab] if n else lab, len(uniq) - 1
 
 
-def _unwrapped(coord: np.ndarray, length: int):
-    """Coordinates of one pore along one axis, cut at the largest empty gap; None if every line is occupied."""
-    occupied = np.unique(coord)
-    if len(occupied) == length:
-        return None
-    gaps = np.diff(np.concatenate([occupied, [occupied[0] + length]]))
-    cut = occupied[(np.argmax(gaps) + 1) % len(occupied)]  # first occupied line after the largest gap
-    return (coord - cut) % length
+def _unwrapped(coord: np.ndarray, lab: np.ndarray, n: int, length: int) -> np.ndarray:
+    """Coordinates along one axis, each pore's cut at its empty lines; nan for a pore that occupies every line.
+
+    A 4-connected pore's lines form one periodic interval, so its empty lines (if any) are one interval too.
+    A pore that occupies the first and the last line wraps: its lines at or after the last empty one move
+    down by `length`, which joins them to the others.
+    """
+    occupied = np.zeros((n, length), dtype=bool)
+    occupied[lab, coord] = True
+    full = occupied.all(axis=1)
+    wraps = occupied[:, 0] & occupied[:, -1] & ~full
+    last_empty = length - 1 - np.argmax(~occupied[:, ::-1], axis=1)
+    cut = np.where(wraps, last_empty, length)  # lines above the cut belong below the first line
+    out = np.where(coord > cut[lab], coord - length, coord).astype(float)
+    out[full[lab]] = np.nan
+    return out
 
 
 def gyration(labels: np.ndarray, n: int, spacing: tuple[float, float]):
     """Per pore: area (in units of the grid's), radius of gyration (nan if spanning)."""
     ii, jj = np.nonzero(labels)
-    lab = labels[ii, jj]
-    order = np.argsort(lab, kind="stable")
-    ii, jj, lab = ii[order], jj[order], lab[order]
-    starts = np.searchsorted(lab, np.arange(1, n + 2))
-    area, rg = np.zeros(n), np.full(n, np.nan)
-    for p in range(n):
-        x, y = ii[starts[p]:starts[p + 1]], jj[starts[p]:starts[p + 1]]
-        area[p] = len(x) * spacing[0] * spacing[1]
-        ux, uy = _unwrapped(x, labels.shape[0]), _unwrapped(y, labels.shape[1])
-        if ux is not None and uy is not None:
-            rg[p] = np.sqrt(ux.var() * spacing[0] ** 2 + uy.var() * spacing[1] ** 2)
-    return area, rg
+    lab = labels[ii, jj] - 1
+    count = np.bincount(lab, minlength=n)
+    area = count * spacing[0] * spacing[1]
+    rg2 = np.zeros(n)
+    for coord, length, h in ((ii, labels.shape[0], spacing[0]), (jj, labels.shape[1], spacing[1])):
+        u = _unwrapped(coord, lab, n, length)
+        mean = np.bincount(lab, u, minlength=n) / count
+        rg2 += np.bincount(lab, (u - mean[lab]) ** 2, minlength=n) / count * h ** 2
+    return area.astype(float), np.sqrt(rg2)
 
 
 def of_state(state, spacing: float = 0.05, dilation: float | None = None) -> dict:

@@ -109,3 +109,13 @@ def test_pores_are_closed_at_contacts_and_narrow_gaps_and_their_radii_of_gyratio
     assert count == 2
     assert sorted(area) == [25 * 0.25, 49 * 0.25]
     assert sorted(rg) == pytest.approx([0.5 * np.sqrt(24 / 6), 0.5 * np.sqrt(48 / 6)])
+    # a 3 x 3 square across both periodic edges (the cell's corner), and a band along every row: spanning
+    void = np.zeros((20, 16), bool)
+    void[np.ix_([19, 0, 1], [15, 0, 1])] = True
+    void[:, 6:8] = True
+    labels, count = pores.periodic_labels(void)
+    area, rg = pores.gyration(labels, count, (0.5, 0.25))
+    corner = labels[0, 0] - 1
+    assert count == 2 and area[corner] == 9 * 0.125
+    assert rg[corner] == pytest.approx(np.sqrt(8 / 12 * (0.5 ** 2 + 0.25 ** 2)))
+    assert np.isnan(rg[1 - corner])
