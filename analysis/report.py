@@ -276,7 +276,7 @@ def network_pictures(df: pd.DataFrame, out: Path) -> list[str]:
                 lines.append(f"- {sample} / {r.stage}: state file missing")
                 continue
             f1 = max(r.f0, r.pressure)
-            name = f"network_{sample}_{r.stage}.png"
+            name = f"network_{sample.replace('/', '-')}_{r.stage}.png"
             p = r.p_over_kn if r.f0 == 0 else r.p_star
             load = "fixed cell, after aggregation" if r.stage == "prep-aggregated" else f"{'P/K_N' if r.f0 == 0 else 'P*'} = {p:.4g}"
             network.draw(state_file.load(path), f1, out / name, f"{sample}, {r.stage}: {load}, Phi = {r.phi:.3f}")

@@ -241,7 +241,7 @@ def pictures_increments(df: pd.DataFrame, out: Path) -> list[str]:
             except moduli.MechanismError as e:
                 lines.append(f"- {sample} / {r.stage}: {e}")
                 continue
-            name = f"increments_{sample}_{r.stage}.png"
+            name = f"increments_{sample.replace('/', '-')}_{r.stage}.png"
             network.draw_increments(s, forces[:, 0], np.maximum(energy, 0), out / name, f"{sample}, {r.stage}: Phi = {r.phi:.3f}")
             lines += [f"![{sample} {r.stage} increments]({name})", ""]
     return lines or ["missing (no loading state yet)"]

@@ -126,7 +126,7 @@ def figure_displacement(df: pd.DataFrame, out: Path) -> list[str]:
         sa, sb = state_file.load(state_path(a)), state_file.load(state_path(b))
         d = displacement.fields(sa, sb)
         c = contacts.changes(sa, sb)
-        name = f"displacement_{sample}.png"
+        name = f"displacement_{sample.replace('/', '-')}.png"
         displacement.draw(sa, sb, out / name, f"{sample}: {a.stage} -> {b.stage}, affine part removed (grey: contacts lost)")
         lines += [f"![{sample} displacements]({name})", "",
                   f"{sample}: Phi {a.phi:.4f} -> {b.phi:.4f}; rms affine displacement {d['rms_affine']:.4f} a, rms non-affine "

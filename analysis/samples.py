@@ -47,7 +47,10 @@ def source_of(folder, params: dict) -> str:
 
 
 def load_samples(root) -> pd.DataFrame:
-    """Every stage row of every sample under root (results/<study>/<sample>/summary.csv); `source`: see source_of."""
+    """Every stage row of every sample under root (results/<study>/<sample>/summary.csv); `source`: see source_of.
+
+    `sample` is the folder's name, which the report's tables and figures group by; a name that two studies share
+    becomes <study>/<sample> in both, so that their samples stay apart (file names of figures write it <study>-<sample>)."""
     frames = []
     for summary in sorted(Path(root).glob("*/*/summary.csv")):
         folder = summary.parent
@@ -61,7 +64,11 @@ def load_samples(root) -> pd.DataFrame:
         frames.append(df)
     if not frames:
         return pd.DataFrame()
-    return pd.concat(frames, ignore_index=True)
+    df = pd.concat(frames, ignore_index=True)
+    shared = df.groupby("sample").study.nunique()
+    shared = df["sample"].isin(shared[shared > 1].index)
+    df.loc[shared, "sample"] = df.study[shared] + "/" + df["sample"][shared]
+    return df
 
 
 def expected_stages(folder) -> int | None:

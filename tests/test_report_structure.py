@@ -258,6 +258,22 @@ def test_fig_6_compares_type_1_with_the_mean_type_2_of_the_same_rr(tmp_path):
     assert (tmp_path / "types.png").is_file()
 
 
+def test_samples_of_two_studies_with_the_same_name_stay_apart(tmp_path):
+    """Two type 1 samples named t1 in two studies (Phi1 - Phi2 = +0.2 and +0.1 at P* = 0.01): two rows, each named with
+    its study; a name of one study alone keeps its plain name."""
+    def rows(phis):
+        return [summary_row(f"{k:02d}-load-p{p:g}", p, f) for k, (p, f) in enumerate(zip((0.01, 0.1), phis))]
+    law = ContactLaw(mur_over_a=0.005)
+    write_sample(tmp_path / "series" / "t1", law, Preparation(kind="type1"), rows((0.70, 0.72)), {})
+    write_sample(tmp_path / "sweep" / "t1", law, Preparation(kind="type1", seed=2), rows((0.60, 0.71)), {})
+    write_sample(tmp_path / "series" / "t2", law, Preparation(kind="type2"), rows((0.50, 0.62)), {})
+    df = load_samples(tmp_path)
+    assert sorted(df["sample"].unique()) == ["series/t1", "sweep/t1", "t2"]
+    lines = cases.types(df, tmp_path)
+    assert "| series/t1 | 0.005 | 1 | +0.200 | +0.100 | missing | missing |" in lines
+    assert "| sweep/t1 | 0.005 | 1 | +0.100 | +0.090 | missing | missing |" in lines
+
+
 def test_a_gradual_moist_tamping_lists_each_fraction_with_its_contact_changes(tmp_path):
     """Loading.tamp_fractions: F0 halved (no contact lost), then zero (4 of the 32 lost): each state against the one
     before, and the whole removal against the loading's top; the unloading after it compacts the packing by 0.0019."""
