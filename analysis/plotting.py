@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import matplotlib
 
@@ -10,8 +11,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker as ticker  # noqa: E402
 
 
-def save(fig, path, dpi: int = 120) -> None:
-    """Save and close `fig`; on log axes, minor ticks lose their labels (they overlap on wide ranges), except
+def save(fig, path, dpi: int = 120) -> str:
+    """Save `fig` (tight layout) and close it, return the file's name; on log axes, minor ticks lose their labels (they overlap on wide ranges), except
     on an axis with no power of ten inside its range, whose only labels they are."""
     for ax in fig.axes:
         for axis, scale, limits in ((ax.xaxis, ax.get_xscale(), ax.get_xlim()), (ax.yaxis, ax.get_yscale(), ax.get_ylim())):
@@ -24,3 +25,4 @@ def save(fig, path, dpi: int = 120) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
+    return Path(path).name

@@ -259,10 +259,7 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
             ax.legend(fontsize=7)
         if sel.empty:
             ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
-    fig.tight_layout()
-    path = out / "phi_vs_pressure.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "phi_vs_pressure.png")
 
 
 def network_pictures(df: pd.DataFrame, out: Path) -> list[str]:
@@ -337,10 +334,7 @@ def figure_coordination(df: pd.DataFrame, out: Path) -> str | None:
     first = ax.legend(handles=numbers, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), title="number", title_fontsize=7)
     ax.add_artist(first)
     ax.legend(handles=cases, fontsize=7, loc="lower left", bbox_to_anchor=(1.01, 0.0), title="case", title_fontsize=7)
-    fig.tight_layout()
-    path = out / "coordination.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "coordination.png")
 
 
 def force_case(sel: pd.DataFrame) -> tuple[pd.DataFrame, str]:
@@ -386,10 +380,7 @@ def figure_force_pdf(df: pd.DataFrame, out: Path) -> str | None:
     ax.set_ylabel("P(N)")
     ax.set_title(case, fontsize=9)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    path = out / "force_pdf.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "force_pdf.png")
 
 
 def eq9_cell(pts: pd.DataFrame, p0: float) -> str:
@@ -422,10 +413,7 @@ def figure_force_wing(df: pd.DataFrame, out: Path) -> str | None:
     ax.set_ylabel("P(N / (a P)), N > 0")
     ax.set_title(case, fontsize=9)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = out / "force_pdf_scaled.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "force_pdf_scaled.png")
 
 
 def table_iii(df: pd.DataFrame) -> str:

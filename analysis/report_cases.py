@@ -52,9 +52,7 @@ def figure_against_n(every: pd.DataFrame, eq11: dict, out: Path) -> str | None:
     ax.set_ylabel("solid fraction Phi")
     ax.set_title("Type 2 with RR: consolidation against N (Fig. 5)", fontsize=10)
     ax.legend(fontsize=7)
-    path = out / "consolidation_vs_n.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "consolidation_vs_n.png")
 
 
 def case_label(params: dict) -> str:
@@ -95,9 +93,7 @@ def figure_cases(df: pd.DataFrame, out: Path) -> str | None:
     axes[0].set_title(f"Type 2, N = {PAPER_N}: agitation and RR (Fig. 8)", fontsize=10)
     axes[1].set_title("The same samples' z (Fig. 9)", fontsize=10)
     axes[0].legend(fontsize=7)
-    path = out / "consolidation_cases.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "consolidation_cases.png")
 
 
 def low_first_pressure(df: pd.DataFrame, eq11: dict, out: Path) -> list[str]:

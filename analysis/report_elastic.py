@@ -69,10 +69,7 @@ def figure_moduli(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
             ax.legend(keys, list(MODULI_STYLE), fontsize=6, title="modulus", title_fontsize=7, loc="lower left", bbox_to_anchor=(1.01, 0))
         else:
             ax.text(0.5, 0.5, "no sample yet", transform=ax.transAxes, ha="center")
-    fig.tight_layout()
-    path = out / "moduli.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "moduli.png")
 
 
 def law_kr_of(df: pd.DataFrame, sample: str) -> float:
@@ -125,10 +122,7 @@ def figure_eq17(tabs: dict, df: pd.DataFrame, out: Path) -> tuple[str | None, st
     ax.set_ylabel("modulus / (K_N Phi (1 - x0))")
     ax.set_yscale("log")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = out / "moduli_vs_zstar.png"
-    plotting.save(fig, path)
-    return path.name, text
+    return plotting.save(fig, out / "moduli_vs_zstar.png"), text
 
 
 #: Fig. 26's symbols: K_R / (K_N a^2) -> (colour, marker)
@@ -159,10 +153,7 @@ def figure_kr(tabs: dict, out: Path) -> str | None:
     ax.set_ylabel("modulus a^2 / K_R")
     ax.set_title(f"Fig. 26: moduli over K_R in loose states ({', '.join(s for s, t in tabs.items() if t.kr_over_kn_a2.nunique() > 1)})", fontsize=9)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = out / "moduli_vs_kr.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "moduli_vs_kr.png")
 
 
 def table_kr(tabs: dict) -> list[str]:
@@ -216,10 +207,7 @@ def figure_eq7(tabs: dict, df: pd.DataFrame, out: Path) -> str | None:
         ax.set_xlabel("P / K_N")
         ax.set_ylabel("Phi")
         ax.legend(fontsize=6)
-    fig.tight_layout()
-    path = out / "eq7_elastic_prediction.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "eq7_elastic_prediction.png")
 
 
 def pictures_increments(df: pd.DataFrame, out: Path) -> list[str]:
@@ -269,7 +257,4 @@ def figure_blob_moduli(tabs: dict, df: pd.DataFrame, geometry_rows: pd.DataFrame
     ax.set_xlabel("xi [a]")
     ax.set_ylabel("B / K_N")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = out / "bulk_vs_xi.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "bulk_vs_xi.png")

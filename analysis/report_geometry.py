@@ -63,10 +63,7 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     ax.set_ylabel("I(k) = |chi(k)|^2 / A  [a^2]")
     ax.set_title("Fig. 15: type 2 samples with RR (mu_R/a = 0.005)", fontsize=9)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = out / "scattering.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "scattering.png")
 
 
 def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
@@ -74,9 +71,9 @@ def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
     if g.empty:
         return None
     fig, axes = plt.subplots(1, 2, figsize=(12.5, 4.4))
-    for sample, h in g.groupby("sample"):
+    for k, (sample, h) in enumerate(g.groupby("sample")):
         pos = h[h.p_star > 0]
-        line, = axes[0].semilogx(pos.p_star, pos.xi_prime, "o-", ms=4, label=sample)
+        line, = axes[0].semilogx(pos.p_star, pos.xi_prime, "o-", ms=4, color=plt.cm.tab20(k % 20), label=sample)
         ok = h.xi.notna()
         axes[1].loglog(h.phi[ok], h.xi[ok], "s", ms=4, color=line.get_color())
         axes[1].loglog(h.phi, h.xi_prime, "o", ms=4, mfc="none", color=line.get_color())
@@ -85,15 +82,11 @@ def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
     axes[1].set_xlabel("Phi")
     axes[1].set_ylabel("blob size [a]")
     axes[1].set_title("Eq. 12: xi ~ Phi^(-1/(2 - d_F))", fontsize=9)
-    # samples by colour (both panels), the two sizes by marker
-    axes[1].add_artist(axes[1].legend(*axes[0].get_legend_handles_labels(), fontsize=7, title="sample", title_fontsize=7,
-                                      loc="upper left", bbox_to_anchor=(1.01, 1)))
+    # samples by colour (both panels; the left one's upper right is empty once the packings are dense), sizes by marker
+    axes[0].legend(fontsize=7, ncol=2, title="sample", title_fontsize=7, loc="upper right")
     keys = [Line2D([], [], color="k", marker="s", linestyle="", ms=4), Line2D([], [], color="k", marker="o", mfc="none", linestyle="", ms=4)]
-    axes[1].legend(keys, ["xi (I(k) fit)", "xi' (pores)"], fontsize=7, loc="lower left", bbox_to_anchor=(1.01, 0))
-    fig.tight_layout()
-    path = out / "blob_size.png"
-    plotting.save(fig, path)
-    return path.name
+    axes[1].legend(keys, ["xi (I(k) fit)", "xi' (pores)"], fontsize=7, loc="lower left")
+    return plotting.save(fig, out / "blob_size.png")
 
 
 def table(g: pd.DataFrame) -> list[str]:

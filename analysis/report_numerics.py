@@ -175,7 +175,6 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
     ax.set_yscale("symlog", linthresh=1e-4)
     ax.set_ylim(0, 2 * max(ax.get_ylim()[1], 1e-3))
     ax.legend(fontsize=7)
-    fig.tight_layout()
     plotting.save(fig, out / "error_vs_time.png")
     return lines + ["", "![error against run time](error_vs_time.png)"]
 
@@ -572,7 +571,6 @@ def one_step(results: Path, out: Path) -> list[str]:
         state = Path(str(r.state.iloc[0]))
         fig.suptitle(f"{state.parent.parent.name} {state.stem}: P {r.p_from.iloc[0]:.4g} -> {r.p_to.iloc[0]:.4g} "
                      "(P* with adhesion, P / K_N without)", fontsize=9)
-        fig.tight_layout()
         name = f"one_step_{runs.parent.name}.png"
         plotting.save(fig, out / name)
         figures.append(f"![{runs.parent.name}]({name})")

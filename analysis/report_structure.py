@@ -110,10 +110,7 @@ def figure_history(df: pd.DataFrame, out: Path) -> str | None:
     ax.set_ylabel("contacts gained x+ / lost x- since the previous record")
     ax.set_yscale("symlog", linthresh=1e-3)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = out / "contact_history.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "contact_history.png")
 
 
 def figure_displacement(df: pd.DataFrame, out: Path) -> list[str]:
@@ -160,10 +157,7 @@ def figure_inverse_phi(df: pd.DataFrame, out: Path, paper) -> str | None:
     ax.set_xlabel("P* (log scale)")
     ax.set_ylabel("1 / Phi")
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = out / "inverse_phi.png"
-    plotting.save(fig, path)
-    return path.name
+    return plotting.save(fig, out / "inverse_phi.png")
 
 
 def table_eq8(df: pd.DataFrame, paper) -> list[str]:
@@ -304,7 +298,6 @@ def figure_unbearable(df: pd.DataFrame, out: Path) -> str | None:
         ax.set_title(title, fontsize=9)
     axes[0].set_ylabel("share of the contacts")
     axes[0].legend(fontsize=6)
-    fig.tight_layout()
     plotting.save(fig, out / "unbearable_without_adhesion.png")
     return "unbearable_without_adhesion.png"
 
@@ -374,6 +367,5 @@ def unloading_paths(df: pd.DataFrame, out: Path) -> list[str]:
         zoom.set_ylabel("Phi - Phi(P_c*)")
         zoom.set_title("the unloadings, and linear elasticity about P_c* (Eq. 7, as Fig. 14)")
         zoom.legend(fontsize=7)
-    fig.tight_layout()
     plotting.save(fig, out / "unloading_paths.png")
     return ["![unloading paths](unloading_paths.png)", "", *lines]
