@@ -546,7 +546,8 @@ def build(results: Path, out: Path) -> Path:
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",
                   *in_progress(results), "",
-                  "Stages that failed (the sample stopped there; its earlier states stand):", "", *failures(results), ""]
+                  "Stages that failed (the sample stopped there; its earlier states stand):", "", *failures(results), "",
+                  "Work left (an estimate from the finished samples' stages):", "", *numerics.work_left(every, results), ""]
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:

@@ -22,7 +22,7 @@ import pandas as pd  # noqa: E402
 import consolidation  # noqa: E402
 import jumps  # noqa: E402
 import plotting  # noqa: E402
-from samples import case_of, expected_stages, parameters  # noqa: E402
+from samples import case_of, expected_stages, parameters, planned_stages  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "yade-scripts"))
@@ -184,15 +184,19 @@ DEFAULT_NUMERICS = ("dt_safety", "i_a", "cell_mass", "cell_damping", "tol_force"
                     "check_interval", "e_t", "e_r", "quench_zeta", "p_factor")
 
 
-def main_series_numerics(params: dict, free: tuple = ()) -> bool:
-    """Whether a sample's parameters (parameters.json) are the main series' for type 2 with RR: mu_R/a = 0.005 and
-    kappa at the paper's values, the main series' preparation (samples.case_of's main_prep: V0/V*, first pressure),
-    every numerical setting at its default but those in `free`."""
-    loading0, law0 = Loading(), ContactLaw(mur_over_a=0.005)
-    law = params["law"]
-    return (params["preparation"]["kind"] == "type2" and law["mur_over_a"] == law0.mur_over_a and law["kappa"] == law0.kappa
-            and case_of(params)["main_prep"]
+def default_numerics(params: dict, free: tuple = ()) -> bool:
+    """Whether a sample's parameters (parameters.json) have kappa at the paper's value and every numerical setting
+    (DEFAULT_NUMERICS) at its default but those in `free`."""
+    loading0 = Loading()
+    return (params["law"]["kappa"] == ContactLaw().kappa
             and all(params["loading"].get(k) == getattr(loading0, k) for k in DEFAULT_NUMERICS if k not in free))
+
+
+def main_series_numerics(params: dict, free: tuple = ()) -> bool:
+    """Whether a sample's parameters (parameters.json) are the main series' for type 2 with RR: mu_R/a = 0.005, the
+    main series' preparation (samples.case_of's main_prep: V0/V*, first pressure), default_numerics(params, free)."""
+    return (params["preparation"]["kind"] == "type2" and params["law"]["mur_over_a"] == 0.005 and case_of(params)["main_prep"]
+            and default_numerics(params, free))
 
 
 def main_series_samples(df: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
@@ -232,6 +236,77 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
                   f"as N^{b:.2f} (+- {db:.2f}) and its simulated time as N^{c:.2f} (+- {dc:.2f}); a step costs about N (disks and "
                   f"contacts: \"Speed\" in the README), so a loading's work grows as N^{1 + b:.2f}."]
     return lines
+
+
+#: how a stage's steps to equilibrium grow with N ("Steps to equilibrium against N": N^0.55 +- 0.06 over N = 200-1400);
+#: a step's cost grows as N
+STEPS_EXPONENT = 0.55
+
+
+def stage_key(name: str) -> tuple:
+    """What makes two samples' stages alike: (branch, log10 of the pressure) of a ladder stage NN-<branch>-p<pressure>,
+    the name itself for the others (prep-aggregated, prep-p0, a tamping's F0 steps)."""
+    parts = name.split("-", 2)
+    if len(parts) == 3 and parts[0].isdigit() and parts[2].startswith("p"):
+        try:
+            return parts[1], math.log10(float(parts[2][1:]))
+        except ValueError:
+            pass
+    return name, None
+
+
+def reference_samples(case: dict, finished: list[pd.DataFrame]) -> list[pd.DataFrame]:
+    """Of the finished samples with default numerics (default_numerics), those most like a sample of `case`
+    (samples.case_of): the same kind and V0/V*, the same mu_R/a if any has it, and of those the N closest to its."""
+    like = [f for f in finished if (f.kind.iloc[0], f.v0_over_vstar.iloc[0]) == (case["kind"], case["v0_over_vstar"])]
+    like = [f for f in like if f.mur_over_a.iloc[0] == case["mur_over_a"]] or like
+    if not like:
+        return []
+    distance = {id(f): abs(math.log(f.n.iloc[0] / case["n"])) for f in like}
+    return [f for f in like if distance[id(f)] == min(distance.values())]
+
+
+def work_left(df: pd.DataFrame, results: Path) -> list[str]:
+    """The unfinished samples under `results` (fewer stages done than planned, samples.planned_stages; also those
+    with none done yet), each with an estimate of its steps and one-core wall time left: each stage left as the mean
+    of the same stage (stage_key; a pressure within a sixteenth of a decade) in its reference_samples, scaled from
+    their N to its by N^STEPS_EXPONENT for the steps and N^(1 + STEPS_EXPONENT) for the time.  A stage under way
+    counts whole.  The wall times are those the reference samples took, with the build of their day, on a machine
+    shared by 2-3 runs."""
+    groups = {(g.folder.iloc[0]): g for _, g in df.groupby("folder")} if len(df) else {}
+    finished = [g for folder, g in groups.items() if len(g) >= (expected_stages(folder) or math.inf)
+                and default_numerics(parameters(folder))]
+    lines = ["| study | sample | N | stages left | estimated from | steps left [M] | wall time left, one core [h] | stages with no reference |",
+             "|---|---|---|---|---|---|---|---|"]
+    total = 0.0
+    for folder in sorted(Path(results).glob("*/*/stages.json")):
+        folder = folder.parent
+        names, g = planned_stages(folder), groups.get(str(folder))
+        done = set() if g is None else set(g.stage)
+        left = [name for name in names if name not in done]
+        if not left:
+            continue
+        case = case_of(parameters(folder))
+        n, pool = case["n"], reference_samples(case, finished)
+        steps = wall = 0.0
+        unknown = 0
+        for name in left:
+            branch, logp = stage_key(name)
+            refs = [r for f in pool for _, r in f.iterrows()
+                    if stage_key(r.stage)[0] == branch and (logp is None or abs(stage_key(r.stage)[1] - logp) < 1 / 16)]
+            if not refs:
+                unknown += 1
+                continue
+            steps += np.mean([r.steps * (n / r.n) ** STEPS_EXPONENT for r in refs])
+            wall += np.mean([r.wall_time_s * (n / r.n) ** (1 + STEPS_EXPONENT) for r in refs])
+        refs_of = ", ".join(sorted(f["sample"].iloc[0] for f in pool)) or "none"
+        lines.append(f"| {folder.parent.name} | {folder.name} | {n} | {len(left)} of {len(names)} | {refs_of} | {steps / 1e6:.1f} | "
+                     f"{wall / 3600:.1f} | {unknown} |")
+        total += wall
+    if len(lines) == 2:
+        return ["- none: every sample started has finished its program"]
+    return lines + ["", f"In all about {total / 3600:.0f} hours of one core (stages with no reference not counted); the study runs two "
+                        "samples at a time, one per core."]
 
 
 def strain_jumps(df: pd.DataFrame, eq11: dict, out: Path | None = None, p_top: float = 1.334) -> list[str]:

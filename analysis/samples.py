@@ -71,7 +71,13 @@ def load_samples(root) -> pd.DataFrame:
     return df
 
 
+def planned_stages(folder) -> list[str] | None:
+    """Names of the planned stages of the sample's program, in order (stages.json), or None."""
+    p = Path(folder) / "stages.json"
+    return [s["stage"] for s in json.loads(p.read_text())] if p.is_file() else None
+
+
 def expected_stages(folder) -> int | None:
     """Number of planned stages of the sample's program (stages.json), or None."""
-    p = Path(folder) / "stages.json"
-    return len(json.loads(p.read_text())) if p.is_file() else None
+    names = planned_stages(folder)
+    return None if names is None else len(names)

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 import report_numerics as numerics
-from params import ContactLaw, Preparation
+from params import ContactLaw, Loading, Preparation
 from samples import load_samples
 from test_report_structure import summary_row, write_sample
 
@@ -143,3 +143,32 @@ def test_the_strain_jumps_against_n_come_from_the_steps_above_p0(tmp_path):
 def cells(row: str) -> list[str]:
     """The cells of a Markdown table row."""
     return [c.strip() for c in row.split("|")[1:-1]]
+
+
+def test_the_work_left_is_the_reference_samples_stages_scaled_to_the_samples_size(tmp_path):
+    """A finished reference of N = 100 (three stages), one with another time step (left out), a sample of N = 400 with
+    its first stage done and one stage no reference has, and a type 1 sample not started: the steps left are the
+    reference's two stages times 4^STEPS_EXPONENT, their wall time times 4^(1 + STEPS_EXPONENT)."""
+    law, names = ContactLaw(mur_over_a=0.005), ["prep-p0", "00-load-p0.01", "01-load-p0.01334"]
+    cost = {"prep-p0": (1e5, 100.0), "00-load-p0.01": (1e6, 1000.0), "01-load-p0.01334": (2e6, 2000.0)}
+
+    def sample(name, prep, planned, done, loading=Loading(), k=1.0):
+        rows = [dict(summary_row(st, 0.0 if st == "prep-p0" else float(st.split("-p")[1]), 0.5), steps=k * cost[st][0],
+                     wall_time_s=k * cost[st][1]) for st in done]
+        folder = tmp_path / "series" / name
+        write_sample(folder, law, prep, rows, {}, loading=loading)
+        (folder / "stages.json").write_text(json.dumps([dict(stage=st) for st in planned]))
+        if not done:
+            (folder / "summary.csv").unlink()
+
+    sample("ref", Preparation(kind="type2", n=100), names, names)
+    sample("dt", Preparation(kind="type2", n=100, seed=2), names, names, Loading(dt_safety=0.05), k=10.0)
+    sample("big", Preparation(kind="type2", n=400, seed=3), names + ["02-load-p0.01778"], names[:1])
+    sample("t1", Preparation(kind="type1", n=400, seed=4), names[1:], [])
+    lines = numerics.work_left(load_samples(tmp_path), tmp_path)
+    big = next(l for l in lines if l.startswith("| series | big |")).split(" | ")
+    assert big[2:5] == ["400", "3 of 4", "ref"] and big[7].rstrip(" |") == "1"
+    assert float(big[5]) == round(3e6 * 4 ** numerics.STEPS_EXPONENT / 1e6, 1) == 6.4
+    assert float(big[6]) == round(3000 * 4 ** (1 + numerics.STEPS_EXPONENT) / 3600, 1) == 7.1
+    assert "| series | t1 | 400 | 2 of 2 | none | 0.0 | 0.0 | 2 |" in lines
+    assert not any(l.startswith(("| series | ref |", "| series | dt |")) for l in lines)  # finished
