@@ -99,7 +99,7 @@ def figure_cases(df: pd.DataFrame, out: Path) -> str | None:
 def low_first_pressure(df: pd.DataFrame, eq11: dict, out: Path) -> list[str]:
     """Fig. 12: type 2 samples with RR loaded from a first pressure below the main series' (Preparation.first_pressure)
     against Eq. 9 with the paper's Table III parameters (eq11: phi0, lam, p0 of consolidation.eq11's keywords),
-    extrapolated below P0*, and against the main series' samples of the same RR; a line per sample with its largest
+    extrapolated below P0*, and against the main series' samples of the same RR and N; a line per sample with its largest
     distance |Phi - Phi_Eq.9| from its first pressure to P0*."""
     first = Preparation(kind="type2").first_pressure
     sel = df[(df.kind == "type2") & (df.mur_over_a == 0.005) & (df.branch == "load")] if len(df) else df
@@ -112,10 +112,12 @@ def low_first_pressure(df: pd.DataFrame, eq11: dict, out: Path) -> list[str]:
             main.append((sample, g))
     if not low:
         return ["missing (no type 2 sample with RR loaded from a lower first pressure yet)"]
+    sizes = sorted({g.n.iloc[0] for _, g in low})
+    main = [(sample, g) for sample, g in main if g.n.iloc[0] in sizes]  # the same N as the low ones
     eq9 = lambda p: 1 / consolidation.eq9(p, eq11["phi0"], eq11["lam"], eq11["p0"])  # noqa: E731
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     for k, (sample, g) in enumerate(main):
-        ax.plot(g.p_star, g.phi, "^", color="k", ms=4, label="main series (first pressure 0.01)" if k == 0 else None)
+        ax.plot(g.p_star, g.phi, "^", color="k", ms=4, label=f"main series, N = {', '.join(map(str, sizes))} (first pressure {first:g})" if k == 0 else None)
     lines = []
     for k, (sample, g) in enumerate(low):
         ax.plot(g.p_star, g.phi, "^", color=f"C{k}", mfc="none", ms=6, label=f"{sample} (first pressure {g.p_star.min():g})")
