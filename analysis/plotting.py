@@ -12,8 +12,8 @@ import matplotlib.ticker as ticker  # noqa: E402
 
 
 def save(fig, path, dpi: int = 120) -> str:
-    """Save `fig` (tight layout) and close it, return the file's name; on log axes, minor ticks lose their labels (they overlap on wide ranges), except
-    on an axis with no power of ten inside its range, whose only labels they are."""
+    """Save `fig` (tight layout) and close it, return the file's name; on log axes, minor ticks lose their labels
+    (they overlap on wide ranges), except on an axis with no power of ten inside its range, whose only labels they are."""
     for ax in fig.axes:
         for axis, scale, limits in ((ax.xaxis, ax.get_xscale(), ax.get_xlim()), (ax.yaxis, ax.get_yscale(), ax.get_ylim())):
             if scale == "log":

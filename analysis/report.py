@@ -40,7 +40,7 @@ import report_geometry as geometry  # noqa: E402
 import report_numerics as numerics  # noqa: E402
 import report_structure as structure  # noqa: E402
 import state as state_file  # noqa: E402
-from samples import expected_stages, load_samples  # noqa: E402
+from samples import expected_stages, in_file_name, load_samples  # noqa: E402
 
 KIND_LABEL = {"type1": "type 1", "type2": "type 2", "cohesionless": "cohesionless"}
 
@@ -273,7 +273,7 @@ def network_pictures(df: pd.DataFrame, out: Path) -> list[str]:
                 lines.append(f"- {sample} / {r.stage}: state file missing")
                 continue
             f1 = max(r.f0, r.pressure)
-            name = f"network_{sample.replace('/', '-')}_{r.stage}.png"
+            name = f"network_{in_file_name(sample)}_{r.stage}.png"
             p = r.p_over_kn if r.f0 == 0 else r.p_star
             load = "fixed cell, after aggregation" if r.stage == "prep-aggregated" else f"{'P/K_N' if r.f0 == 0 else 'P*'} = {p:.4g}"
             network.draw(state_file.load(path), f1, out / name, f"{sample}, {r.stage}: {load}, Phi = {r.phi:.3f}")

@@ -18,7 +18,7 @@ import network  # noqa: E402
 import plotting  # noqa: E402
 import state as state_file  # noqa: E402
 import stiffness  # noqa: E402
-from samples import law_of  # noqa: E402
+from samples import in_file_name, law_of  # noqa: E402
 
 
 def tables(df: pd.DataFrame) -> dict:
@@ -229,7 +229,7 @@ def pictures_increments(df: pd.DataFrame, out: Path) -> list[str]:
             except moduli.MechanismError as e:
                 lines.append(f"- {sample} / {r.stage}: {e}")
                 continue
-            name = f"increments_{sample.replace('/', '-')}_{r.stage}.png"
+            name = f"increments_{in_file_name(sample)}_{r.stage}.png"
             network.draw_increments(s, forces[:, 0], np.maximum(energy, 0), out / name, f"{sample}, {r.stage}: Phi = {r.phi:.3f}")
             lines += [f"![{sample} {r.stage} increments]({name})", ""]
     return lines or ["missing (no loading state yet)"]

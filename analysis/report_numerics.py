@@ -273,9 +273,10 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
     their N to its by N^STEPS_EXPONENT for the steps and N^(1 + STEPS_EXPONENT) for the time.  A stage under way
     counts whole.  The wall times are those the reference samples took, with the build of their day, on a machine
     shared by 2-3 runs."""
-    groups = {(g.folder.iloc[0]): g for _, g in df.groupby("folder")} if len(df) else {}
+    groups = dict(tuple(df.groupby("folder"))) if len(df) else {}
     finished = [g for folder, g in groups.items() if len(g) >= (expected_stages(folder) or math.inf)
                 and default_numerics(parameters(folder))]
+    keys = {id(f): [stage_key(st) for st in f.stage] for f in finished}  # each reference stage's key, once
     lines = ["| study | sample | N | stages left | estimated from | steps left [M] | wall time left, one core [h] | stages with no reference |",
              "|---|---|---|---|---|---|---|---|"]
     total = 0.0
@@ -292,13 +293,14 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
         unknown = 0
         for name in left:
             branch, logp = stage_key(name)
-            refs = [r for f in pool for _, r in f.iterrows()
-                    if stage_key(r.stage)[0] == branch and (logp is None or abs(stage_key(r.stage)[1] - logp) < 1 / 16)]
+            refs = [(r_steps, r_wall, r_n) for f in pool
+                    for (b, lp), r_steps, r_wall, r_n in zip(keys[id(f)], f.steps, f.wall_time_s, f.n)
+                    if b == branch and (logp is None or abs(lp - logp) < 1 / 16)]
             if not refs:
                 unknown += 1
                 continue
-            steps += np.mean([r.steps * (n / r.n) ** STEPS_EXPONENT for r in refs])
-            wall += np.mean([r.wall_time_s * (n / r.n) ** (1 + STEPS_EXPONENT) for r in refs])
+            steps += np.mean([r_steps * (n / r_n) ** STEPS_EXPONENT for r_steps, _, r_n in refs])
+            wall += np.mean([r_wall * (n / r_n) ** (1 + STEPS_EXPONENT) for _, r_wall, r_n in refs])
         refs_of = ", ".join(sorted(f["sample"].iloc[0] for f in pool)) or "none"
         lines.append(f"| {folder.parent.name} | {folder.name} | {n} | {len(left)} of {len(names)} | {refs_of} | {steps / 1e6:.1f} | "
                      f"{wall / 3600:.1f} | {unknown} |")

@@ -22,7 +22,7 @@ import displacement  # noqa: E402
 import forces  # noqa: E402
 import plotting  # noqa: E402
 import state as state_file  # noqa: E402
-from samples import law_of  # noqa: E402
+from samples import in_file_name, law_of  # noqa: E402
 
 #: the paper's Table IV step and Fig. 27's step, P* before and after
 TABLE_IV_STEP = (0.01 * 10 ** (10 / 8), 0.01 * 10 ** (11 / 8))
@@ -123,7 +123,7 @@ def figure_displacement(df: pd.DataFrame, out: Path) -> list[str]:
         sa, sb = state_file.load(state_path(a)), state_file.load(state_path(b))
         d = displacement.fields(sa, sb)
         c = contacts.changes(sa, sb)
-        name = f"displacement_{sample.replace('/', '-')}.png"
+        name = f"displacement_{in_file_name(sample)}.png"
         displacement.draw(sa, sb, out / name, f"{sample}: {a.stage} -> {b.stage}, affine part removed (grey: contacts lost)")
         lines += [f"![{sample} displacements]({name})", "",
                   f"{sample}: Phi {a.phi:.4f} -> {b.phi:.4f}; rms affine displacement {d['rms_affine']:.4f} a, rms non-affine "

@@ -50,7 +50,7 @@ def load_samples(root) -> pd.DataFrame:
     """Every stage row of every sample under root (results/<study>/<sample>/summary.csv); `source`: see source_of.
 
     `sample` is the folder's name, which the report's tables and figures group by; a name that two studies share
-    becomes <study>/<sample> in both, so that their samples stay apart (file names of figures write it <study>-<sample>)."""
+    becomes <study>/<sample> in both, so that their samples stay apart (in_file_name: how figure files write it)."""
     frames = []
     for summary in sorted(Path(root).glob("*/*/summary.csv")):
         folder = summary.parent
@@ -69,6 +69,11 @@ def load_samples(root) -> pd.DataFrame:
     shared = df["sample"].isin(shared[shared > 1].index)
     df.loc[shared, "sample"] = df.study[shared] + "/" + df["sample"][shared]
     return df
+
+
+def in_file_name(sample: str) -> str:
+    """A sample's name (load_samples' `sample`) as it goes into a figure's file name: <study>/<sample> as <study>-<sample>."""
+    return sample.replace("/", "-")
 
 
 def planned_stages(folder) -> list[str] | None:
