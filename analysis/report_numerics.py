@@ -266,19 +266,34 @@ def reference_samples(case: dict, finished: list[pd.DataFrame]) -> list[pd.DataF
     return [f for f in like if distance[id(f)] == min(distance.values())]
 
 
+def step_speed(done) -> tuple[float, int]:
+    """(how much faster than its references a sample computes a step of one disk, how many stages that is measured on):
+    done holds, for each stage the sample has done, (steps, wall time, N) and the references' like stages as a list of
+    (steps, wall time, N); the ratio of the references' wall time per disk-step, sum(wall) / sum(steps N), to the
+    sample's.  (1, 0) without stages."""
+    if not done:
+        return 1.0, 0
+    own = sum(w for _, w, _, _ in done) / sum(s * n for s, _, n, _ in done)
+    theirs = [r for *_, like in done for r in like]
+    return sum(w for _, w, _ in theirs) / sum(s * n for s, _, n in theirs) / own, len(done)
+
+
 def work_left(df: pd.DataFrame, results: Path) -> list[str]:
     """The unfinished samples under `results` (fewer stages done than planned, samples.planned_stages; also those
     with none done yet), each with an estimate of its steps and one-core wall time left: each stage left as the mean
-    of the same stage (stage_key; a pressure within a sixteenth of a decade) in its reference_samples, scaled from
-    their N to its by N^STEPS_EXPONENT for the steps and N^(1 + STEPS_EXPONENT) for the time.  A stage under way
-    counts whole.  The wall times are those the reference samples took, with the build of their day, on a machine
-    shared by 2-3 runs."""
+    of the same stage (stage_key; a pressure within a sixteenth of a decade) in its reference_samples, their simulated
+    time scaled from their N to its by N^STEPS_EXPONENT and counted in steps of the sample's own time step (that of
+    its stages done, the references' if none: a large K_R takes a shorter one), each step at the cost of a
+    reference's step of one disk times N, over the sample's own speed against the references' (step_speed, on the
+    stages both have done: a reference run on an older build or a busier machine counts at the sample's pace; 1 if
+    none).  With the references' time step this is their stage's steps times (N / N_ref)^STEPS_EXPONENT and wall
+    time times (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole."""
     groups = dict(tuple(df.groupby("folder"))) if len(df) else {}
     finished = [g for folder, g in groups.items() if len(g) >= (expected_stages(folder) or math.inf)
                 and default_numerics(parameters(folder))]
     keys = {id(f): [stage_key(st) for st in f.stage] for f in finished}  # each reference stage's key, once
-    lines = ["| study | sample | N | stages left | estimated from | steps left [M] | wall time left, one core [h] | stages with no reference |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = ["| study | sample | N | stages left | estimated from | its speed / the references' (stages) | steps left [M] | "
+             "wall time left, one core [h] | stages with no reference |", "|---|---|---|---|---|---|---|---|---|"]
     total = 0.0
     for folder in sorted(Path(results).glob("*/*/stages.json")):
         folder = folder.parent
@@ -289,20 +304,30 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
             continue
         case = case_of(parameters(folder))
         n, pool = case["n"], reference_samples(case, finished)
+
+        def refs(name):  # (steps, wall time, N, simulated time) of the pool's stages like `name`
+            branch, logp = stage_key(name)
+            return [r for f in pool for (b, lp), *r in zip(keys[id(f)], f.steps, f.wall_time_s, f.n, f.sim_time)
+                    if b == branch and (logp is None or abs(lp - logp) < 1 / 16)]
+
+        own = [] if g is None else [(row.steps, row.wall_time_s, n, [r[:3] for r in refs(row.stage)]) for row in g.itertuples()]
+        speed, shared = step_speed([o for o in own if o[3]])
+        dt = g.sim_time.sum() / g.steps.sum() if g is not None else None  # its time step (K_R may make it another)
         steps = wall = 0.0
         unknown = 0
         for name in left:
-            branch, logp = stage_key(name)
-            refs = [(r_steps, r_wall, r_n) for f in pool
-                    for (b, lp), r_steps, r_wall, r_n in zip(keys[id(f)], f.steps, f.wall_time_s, f.n)
-                    if b == branch and (logp is None or abs(lp - logp) < 1 / 16)]
-            if not refs:
+            like = refs(name)
+            if not like:
                 unknown += 1
                 continue
-            steps += np.mean([r_steps * (n / r_n) ** STEPS_EXPONENT for r_steps, _, r_n in refs])
-            wall += np.mean([r_wall * (n / r_n) ** (1 + STEPS_EXPONENT) for _, r_wall, r_n in refs])
+            # each reference stage's simulated time scaled to N, in the sample's steps, at the reference's cost of a
+            # disk-step over the sample's speed
+            est = [((r_t / dt) if dt else r_steps) * (n / r_n) ** STEPS_EXPONENT for r_steps, _, r_n, r_t in like]
+            steps += np.mean(est)
+            wall += np.mean([k * n * r_wall / (r_steps * r_n) for k, (r_steps, r_wall, r_n, _) in zip(est, like)]) / speed
         refs_of = ", ".join(sorted(f["sample"].iloc[0] for f in pool)) or "none"
-        lines.append(f"| {folder.parent.name} | {folder.name} | {n} | {len(left)} of {len(names)} | {refs_of} | {steps / 1e6:.1f} | "
+        pace = f"{speed:.2f} ({shared})" if shared else "none done: 1"
+        lines.append(f"| {folder.parent.name} | {folder.name} | {n} | {len(left)} of {len(names)} | {refs_of} | {pace} | {steps / 1e6:.1f} | "
                      f"{wall / 3600:.1f} | {unknown} |")
         total += wall
     if len(lines) == 2:

@@ -147,14 +147,15 @@ def cells(row: str) -> list[str]:
 
 def test_the_work_left_is_the_reference_samples_stages_scaled_to_the_samples_size(tmp_path):
     """A finished reference of N = 100 (three stages), one with another time step (left out), a sample of N = 400 with
-    its first stage done and one stage no reference has, and a type 1 sample not started: the steps left are the
-    reference's two stages times 4^STEPS_EXPONENT, their wall time times 4^(1 + STEPS_EXPONENT)."""
+    its first stage done, half the reference's time step, twice as fast a step of a disk, and one stage no reference
+    has, and a type 1 sample not started: the steps left are the reference's two stages times 2 4^STEPS_EXPONENT, their
+    wall time times 2 4^(1 + STEPS_EXPONENT) / 2 (the type 1 sample: no stage done, so its speed counts as 1)."""
     law, names = ContactLaw(mur_over_a=0.005), ["prep-p0", "00-load-p0.01", "01-load-p0.01334"]
     cost = {"prep-p0": (1e5, 100.0), "00-load-p0.01": (1e6, 1000.0), "01-load-p0.01334": (2e6, 2000.0)}
 
-    def sample(name, prep, planned, done, loading=Loading(), k=1.0):
+    def sample(name, prep, planned, done, loading=Loading(), k=1.0, k_wall=1.0, dt=1e-4):
         rows = [dict(summary_row(st, 0.0 if st == "prep-p0" else float(st.split("-p")[1]), 0.5), steps=k * cost[st][0],
-                     wall_time_s=k * cost[st][1]) for st in done]
+                     wall_time_s=k * k_wall * cost[st][1], sim_time=k * cost[st][0] * dt) for st in done]
         folder = tmp_path / "series" / name
         write_sample(folder, law, prep, rows, {}, loading=loading)
         (folder / "stages.json").write_text(json.dumps([dict(stage=st) for st in planned]))
@@ -163,12 +164,13 @@ def test_the_work_left_is_the_reference_samples_stages_scaled_to_the_samples_siz
 
     sample("ref", Preparation(kind="type2", n=100), names, names)
     sample("dt", Preparation(kind="type2", n=100, seed=2), names, names, Loading(dt_safety=0.05), k=10.0)
-    sample("big", Preparation(kind="type2", n=400, seed=3), names + ["02-load-p0.01778"], names[:1])
+    sample("big", Preparation(kind="type2", n=400, seed=3), names + ["02-load-p0.01778"], names[:1], k=2, k_wall=2, dt=0.5e-4)
+    # (twice the steps, of half the time step, each of 4 times the disks, in 4 times the wall time: speed 2)
     sample("t1", Preparation(kind="type1", n=400, seed=4), names[1:], [])
     lines = numerics.work_left(load_samples(tmp_path), tmp_path)
     big = next(l for l in lines if l.startswith("| series | big |")).split(" | ")
-    assert big[2:5] == ["400", "3 of 4", "ref"] and big[7].rstrip(" |") == "1"
-    assert float(big[5]) == round(3e6 * 4 ** numerics.STEPS_EXPONENT / 1e6, 1) == 6.4
-    assert float(big[6]) == round(3000 * 4 ** (1 + numerics.STEPS_EXPONENT) / 3600, 1) == 7.1
-    assert "| series | t1 | 400 | 2 of 2 | none | 0.0 | 0.0 | 2 |" in lines
+    assert big[2:6] == ["400", "3 of 4", "ref", "2.00 (1)"] and big[8].rstrip(" |") == "1"
+    assert float(big[6]) == round(2 * 3e6 * 4 ** numerics.STEPS_EXPONENT / 1e6, 1) == 12.9
+    assert float(big[7]) == round(2 * 3000 * 4 ** (1 + numerics.STEPS_EXPONENT) / 2 / 3600, 1) == 7.1
+    assert "| series | t1 | 400 | 2 of 2 | none | none done: 1 | 0.0 | 0.0 | 2 |" in lines
     assert not any(l.startswith(("| series | ref |", "| series | dt |")) for l in lines)  # finished
