@@ -289,15 +289,15 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
     none).  With the references' time step this is their stage's steps times (N / N_ref)^STEPS_EXPONENT and wall
     time times (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole."""
     groups = dict(tuple(df.groupby("folder"))) if len(df) else {}
-    finished = [g for folder, g in groups.items() if len(g) >= (expected_stages(folder) or math.inf)
+    planned = {str(p.parent): planned_stages(p.parent) for p in sorted(Path(results).glob("*/*/stages.json"))}  # each read once
+    finished = [g for folder, g in groups.items() if folder in planned and len(g) >= len(planned[folder])
                 and default_numerics(parameters(folder))]
     keys = {id(f): [stage_key(st) for st in f.stage] for f in finished}  # each reference stage's key, once
     lines = ["| study | sample | N | stages left | estimated from | its speed / the references' (stages) | steps left [M] | "
              "wall time left, one core [h] | stages with no reference |", "|---|---|---|---|---|---|---|---|---|"]
     total = 0.0
-    for folder in sorted(Path(results).glob("*/*/stages.json")):
-        folder = folder.parent
-        names, g = planned_stages(folder), groups.get(str(folder))
+    for folder, names in planned.items():
+        folder, g = Path(folder), groups.get(folder)
         done = set() if g is None else set(g.stage)
         left = [name for name in names if name not in done]
         if not left:
