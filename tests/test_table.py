@@ -2,7 +2,7 @@
 import pytest
 
 from params import ContactLaw, Preparation
-from table import TableError, check_table
+from table import TableError, check_table, rows_or_exit
 
 
 def write(tmp_path, text):
@@ -50,3 +50,15 @@ def test_a_bad_row_is_refused_naming_line_and_column(tmp_path, text, message):
 def test_a_missing_table_is_a_clear_error(tmp_path):
     with pytest.raises(TableError, match="no parameter table"):
         check_table(tmp_path / "absent.table")
+
+
+def test_an_entry_script_gets_its_row_by_line_and_the_whole_table_or_a_clear_exit(tmp_path):
+    p = write(tmp_path, "# two runs\ndescription kind n\na 'type2' 400\n\nb 'type1' 200\n")
+    row, rows = rows_or_exit(p, 5)
+    assert row.description == "b" and row.prep.n == 200 and [r.description for r in rows] == ["a", "b"]
+    for line in (1, 2, 4, 6):  # a comment, the header, a blank line, past the end
+        with pytest.raises(SystemExit, match=rf"study.table:{line}: no run on this line"):
+            rows_or_exit(p, line)
+    p.write_text("description kind\na 'type2'\na 'type1'\n")
+    with pytest.raises(SystemExit, match=r"study.table:3: description 'a' already used on line 2"):
+        rows_or_exit(p, 2)  # a bad row elsewhere stops this row's job too

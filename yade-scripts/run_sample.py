@@ -25,7 +25,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 
 from pause import Paused  # noqa: E402
 from study import Study, StudyError, check_branch_sources, sample_folder  # noqa: E402
-from table import check_table, row_or_exit  # noqa: E402
+from table import rows_or_exit  # noqa: E402
 
 
 #: the exit status of a run stopped by --hours (sysexits.h: temporary failure, try again)
@@ -52,10 +52,10 @@ def arguments(argv):
 
 def main(argv):
     a = arguments(argv)
-    row = row_or_exit(a.table, a.line)
+    row, rows = rows_or_exit(a.table, a.line)
     out = Path(a.out) if a.out else sample_folder(a.table, row)
     try:
-        check_branch_sources(a.table, check_table(a.table), lambda r: out if r.description == row.description else sample_folder(a.table, r))
+        check_branch_sources(a.table, rows, lambda r: out if r.description == row.description else sample_folder(a.table, r))
         Study(row, out).run(until=a.until, deadline=time.time() + 3600 * a.hours)
     except StudyError as e:
         sys.exit(f"error: {e}")

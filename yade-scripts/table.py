@@ -97,37 +97,39 @@ def default_description(cells: dict) -> str:
     return re.sub(r"[^A-Za-z0-9_.+=-]", "", text) or "default"
 
 
-def row_at(path, line: int) -> Row:
-    """The run on line `line` of the table (yade-batch's YADE_BATCH=table:line)."""
-    for number, cells in read_rows(path):
-        if number == line:
-            return parse_row(cells, f"{path}:{line}")
-    raise TableError(f"{path}:{line}: no run on this line")
+def numbered_rows(path) -> dict[int, Row]:
+    """Every row of the table by its line (yade-batch's YADE_BATCH=table:line), or a TableError on the first bad
+    one (before anything runs)."""
+    rows, line_of = {}, {}
+    for line, cells in read_rows(path):
+        row = parse_row(cells, f"{path}:{line}")
+        if row.description in line_of:
+            raise TableError(f"{path}:{line}: description {row.description!r} already used on line {line_of[row.description]}")
+        rows[line], line_of[row.description] = row, line
+    return rows
 
 
 def check_table(path) -> list[Row]:
     """Every row of the table, or a TableError on the first bad one (before anything runs)."""
-    numbered = [(line, parse_row(cells, f"{path}:{line}")) for line, cells in read_rows(path)]
-    seen = {}
-    for line, row in numbered:
-        if row.description in seen:
-            raise TableError(f"{path}:{line}: description {row.description!r} already used on line {seen[row.description]}")
-        seen[row.description] = line
-    return [row for _, row in numbered]
+    return list(numbered_rows(path).values())
 
 
-def checked_row(path, line: int) -> Row:
-    """The run on line `line`, once the whole table is checked (a bad row anywhere stops every job)."""
-    check_table(path)
-    return row_at(path, line)
+def rows_or_exit(path, line: int) -> tuple[Row, list[Row]]:
+    """For an entry script: the run on line `line` and every row of its table, once the whole table is checked (a bad
+    row anywhere stops every job); a bad table or a line with no run ends the process with its error, before any
+    simulation."""
+    try:
+        rows = numbered_rows(path)
+    except TableError as e:
+        raise SystemExit(f"error: {e}") from None
+    if line not in rows:
+        raise SystemExit(f"error: {path}:{line}: no run on this line")
+    return rows[line], list(rows.values())
 
 
 def row_or_exit(path, line: int) -> Row:
-    """checked_row for an entry script: a bad table ends the process with its error, before any simulation."""
-    try:
-        return checked_row(path, line)
-    except TableError as e:
-        raise SystemExit(f"error: {e}") from None
+    """rows_or_exit's run alone."""
+    return rows_or_exit(path, line)[0]
 
 
 if __name__ == "__main__":
