@@ -1,7 +1,8 @@
 """The report's sections on numerics (issue 6): error against run time, the stiff and extreme cases, the cell's
-dynamics in direct compressions, and single loading steps rerun with several values of a setting.
+dynamics in direct compressions, the quench's damping ratio, and single loading steps rerun with several values of a
+setting.
 
-The studies of tables (results/error-vs-time/, results/extremes/, results/cell-dynamics/) list the rows that have
+The studies of tables (results/error-vs-time/, results/extremes/, results/cell-dynamics/, results/quench-zeta/) list the rows that have
 not run as missing; the one-step experiments (results/one-step/, yade-scripts/one_step.py) show what exists.
 """
 from __future__ import annotations
@@ -610,6 +611,55 @@ def cell_dynamics(df: pd.DataFrame, paper_phi: dict) -> list[str]:
         rate = g.max_rate_over_limit.dropna() if "max_rate_over_limit" in g else pd.Series(dtype=float)
         lines.append(f"| {kind} | {label} | {len(g)} / {len(planned)} | {phi.mean():.4f}{spread} | {phi.mean() - ref:+.4f} | {g.z.mean():.3f} | "
                      f"{f'{rate.mean():.2f}' if len(rate) else '-'} | {t.mean():.0f} | {g.wall_time_s.mean():.0f} |")
+    return lines
+
+
+def quench_zeta(df: pd.DataFrame, table: Path = TABLES / "quench-zeta.table") -> list[str]:
+    """The quench's damping ratio side by side (yade-scripts/tables/quench-zeta.table): the rows of one sample (one
+    kind, N, seed and law) start from the same copied states and run the later stages each with its own damping ratio
+    (Loading.quench_damping).  Per stage, each row's simulated time to equilibrium, steps and Phi; a stage whose row is
+    the same in every run that has it (the same iteration and steps: a copied state) shows once, as shared, and the
+    totals are those of the other stages, against the default quench's on the stages both ran."""
+    rows = check_table(table)
+    sel = df[df.study == table.stem] if len(df) else df
+    groups = {}
+    for r in rows:
+        groups.setdefault((r.prep.kind, r.prep.n, r.prep.seed, r.law.mur_over_a, r.law.kr_over_kn_a2), []).append(r)
+    default_zeta = Loading().quench_damping()[0]
+    lines = []
+    for (kind, n, seed, mur, kr), members in groups.items():
+        runs = {r.description: sel[sel["sample"] == r.description] if len(sel) else sel for r in members}
+        zeta = {r.description: r.loading.quench_damping()[0] for r in members}
+        lines += [f"{kind}, N = {n}, seed {seed}, mu_R/a = {mur:g}, K_R / (K_N a^2) = {kr:g}; each cell: simulated time [T0], "
+                  "steps [M], Phi (missing: not run yet).", "",
+                  "| stage | " + " | ".join(f"{d} (zeta = {zeta[d]:.2g})" for d in runs) + " |",
+                  "|---|" + "---|" * len(runs)]
+        names = list(dict.fromkeys(st for g in runs.values() for st in g.stage))
+        own = {d: {} for d in runs}  # each run's stages not shared: stage -> (simulated time, steps)
+        for st in names:
+            cells = {d: g[g.stage == st].iloc[0] if (g.stage == st).any() else None for d, g in runs.items()}
+            done = [c for c in cells.values() if c is not None]
+            if len(done) > 1 and len({(int(c.iter), int(c.steps)) for c in done}) == 1:
+                c = done[0]
+                lines.append(f"| {st} | shared: {c.sim_time:.0f}, {c.steps / 1e6:.2f}, {c.phi:.4f} |" + " |" * (len(runs) - 1))
+                continue
+            for d, c in cells.items():
+                if c is not None:
+                    own[d][st] = (float(c.sim_time), int(c.steps))
+            lines.append(f"| {st} | " + " | ".join("missing" if c is None else f"{c.sim_time:.0f}, {c.steps / 1e6:.2f}, {c.phi:.4f}"
+                                                    for c in cells.values()) + " |")
+        ref = next((d for d in runs if zeta[d] == default_zeta), None)
+
+        def total(d):
+            t, k = sum(v[0] for v in own[d].values()), sum(v[1] for v in own[d].values())
+            common = [st for st in own[d] if ref and st in own[ref]]
+            if not own[d]:
+                return "missing"
+            if d == ref or not common:
+                return f"{t:.0f}, {k / 1e6:.2f}"
+            ratio = sum(own[d][st][1] for st in common) / sum(own[ref][st][1] for st in common)
+            return f"{t:.0f}, {k / 1e6:.2f} ({ratio:.2f} of the default's steps on the {len(common)} stages both ran)"
+        lines += ["| not shared, in all | " + " | ".join(total(d) for d in runs) + " |", ""]
     return lines
 
 

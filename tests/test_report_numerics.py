@@ -174,3 +174,27 @@ def test_the_work_left_is_the_reference_samples_stages_scaled_to_the_samples_siz
     assert float(big[7]) == round(2 * 3000 * 4 ** (1 + numerics.STEPS_EXPONENT) / 2 / 3600, 1) == 7.1
     assert "| series | t1 | 400 | 2 of 2 | none | none done: 1 | 0.0 | 0.0 | 2 |" in lines
     assert not any(l.startswith(("| series | ref |", "| series | dt |")) for l in lines)  # finished
+
+
+def test_the_quench_table_pairs_the_runs_of_a_sample_and_counts_only_the_stages_they_do_not_share(tmp_path):
+    """Two runs of one sample share its first stage (copied: the same iteration and steps); on the next two the damped
+    one takes 2000 and 3000 steps, the default 1000 and 1000, and a third run has not started: the shared stage is shown
+    once and left out of the totals; the ratio is taken on the stages both ran."""
+    table = tmp_path / "zeta.table"
+    table.write_text("description kind n seed quench_zeta\n"
+                     "a 'type2' 400 7 None\nb 'type2' 400 7 2.0\nc 'type2' 400 7 0.2\nother 'type2' 400 8 None\n")
+    steps = {"a": (500, 1000, 1000), "b": (500, 2000, 3000)}
+    for name, (k0, k1, k2) in steps.items():
+        folder = tmp_path / "zeta" / name
+        rows = [dict(summary_row("prep-p0", 0.0, 0.36, branch="prep"), steps=k0, iter=k0, sim_time=5.0),
+                dict(summary_row("00-load-p0.01", 0.01, 0.55), steps=k1, iter=k0 + k1, sim_time=k1 / 100),
+                dict(summary_row("01-load-p0.01334", 0.01334, 0.56), steps=k2, iter=k0 + k1 + k2, sim_time=k2 / 100)]
+        write_sample(folder, ContactLaw(), Preparation(kind="type2", n=400, seed=7), rows, {},
+                     Loading(quench_zeta=None if name == "a" else 2.0))
+    lines = numerics.quench_zeta(load_samples(tmp_path), table)
+    text = "\n".join(lines)
+    assert f"| a (zeta = {Loading().quench_damping()[0]:.2g}) | b (zeta = 2) | c (zeta = 0.2) |" in text
+    assert "| prep-p0 | shared: 5, 0.00, 0.3600 | | |" in text
+    assert "| 00-load-p0.01 | 10, 0.00, 0.5500 | 20, 0.00, 0.5500 | missing |" in text
+    assert "| not shared, in all | 20, 0.00 | 50, 0.01 (2.50 of the default's steps on the 2 stages both ran) | missing |" in text
+    assert text.count("not shared, in all") == 2  # one table per sample: seed 8 is another
