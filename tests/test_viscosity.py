@@ -3,7 +3,7 @@ import math
 
 import pytest
 from yade import O, Vector3
-from yade.wrapper import CohPowderLaw
+from yade.wrapper import CohPowderLaw, NewtonIntegrator
 
 import compression
 import scene
@@ -149,3 +149,54 @@ def test_an_overdamped_tangential_viscosity_stops_the_oscillation_without_a_swin
     m_t = O.bodies[0].state.mass / 2 / 3  # the tangential mass m_red / 3
     slow = math.sqrt(phys.ks / m_t) * (2.0 - math.sqrt(3.0))
     assert -math.log(ft[2999] / ft[999]) / (2000 * O.dt) == pytest.approx(slow, rel=0.02)
+
+
+def normal_swing_extrema(law, d, count=4):
+    """Successive extrema of the overlap's departure from equilibrium of a bonded pair kicked together, with Cundall's
+    local damping d and no contact viscosity (e_n = e_t = e_r = 1)."""
+    bonded_pair(law)
+    compression.set_local_damping(d)
+    O.bodies[0].state.vel = Vector3(5e-6, 0, 0)  # towards each other along the normal, the centre of mass at rest
+    O.bodies[1].state.vel = Vector3(-5e-6, 0, 0)
+    td.steps(1)
+    i = O.interactions[0, 1]
+    h_eq = 1.0 / law.kappa  # F0 / K_N, a = F0 = 1
+    extrema, prev, rising = [], i.geom.penetrationDepth - h_eq, None
+    for _ in range(200000):
+        td.steps(1)
+        u = i.geom.penetrationDepth - h_eq
+        if rising is not None and (u > prev) != rising:
+            extrema.append(prev)
+        rising, prev = u > prev, u
+        if len(extrema) == count:
+            break
+    return extrema
+
+
+@pytest.mark.parametrize("kappa", [1e4, 1e5])
+def test_local_damping_takes_the_same_share_of_every_half_swing_whatever_its_frequency(kappa):
+    """Loading.quench_local_damping d: each disk's acceleration is scaled by 1 - d while it speeds up and 1 + d while it
+    slows down, so an oscillation's energy k x^2 / 2 gives a kinetic energy (1 - d) k x0^2 / 2 at the centre and the next
+    extremum x1 = x0 sqrt((1 - d) / (1 + d)), at any stiffness (the contact viscosities take a share ~ the frequency)."""
+    d = 0.2
+    extrema = normal_swing_extrema(ContactLaw(kappa=kappa, e_n=1.0), d)
+    ratios = [abs(b / a) for a, b in zip(extrema, extrema[1:])]
+    assert ratios == pytest.approx([math.sqrt((1 - d) / (1 + d))] * 3, rel=0.01)
+    O.reset()
+    undamped = normal_swing_extrema(ContactLaw(kappa=kappa, e_n=1.0), 0.0)
+    assert [abs(b / a) for a, b in zip(undamped, undamped[1:])] == pytest.approx([1.0] * 3, rel=1e-3)
+
+
+def test_the_quench_switches_the_local_damping_and_the_viscosities_on_and_a_new_stage_off():
+    from params import Loading
+
+    law = ContactLaw(mur_over_a=0.005)
+    phys = bonded_pair(law)
+    newton = next(e for e in O.engines if isinstance(e, NewtonIntegrator))
+    loading = Loading(quench_local_damping=0.3)
+    compression.quench(loading, True)
+    assert newton.damping == 0.3 and phys.ct > 0 and phys.cr > 0
+    compression.quench(loading, False)
+    assert newton.damping == 0 and phys.ct == 0 and phys.cr == 0
+    compression.quench(Loading(), True)  # the default: the viscosities alone
+    assert newton.damping == 0 and phys.ct > 0

@@ -23,7 +23,7 @@ import math
 import time
 
 from yade import O
-from yade.wrapper import CohPowderLaw, PeriStressController2D, PeriTriaxController
+from yade.wrapper import CohPowderLaw, NewtonIntegrator, PeriStressController2D, PeriTriaxController
 
 import history
 import measure
@@ -116,6 +116,24 @@ def set_viscosity(zeta_t: float, zeta_r: float, kr_viscous: float = 0.0) -> None
         k_roll = p.kr if p.kr > 0 else (kr_viscous if no_rr else 0.0)
         p.ct = CohPowderLaw.viscousCoefficient(zeta_t, m_red / 3, p.ks) if zeta_t > 0 else 0.0
         p.cr = CohPowderLaw.viscousCoefficient(zeta_r, i_red, k_roll) if zeta_r > 0 and k_roll > 0 else 0.0
+
+
+def set_local_damping(d: float) -> None:
+    """Cundall's non-viscous damping d of the integrator (NewtonIntegrator.damping; Loading.quench_local_damping).
+    With d > 0 NewtonIntegrator2D takes YADE's general path, which applies it."""
+    for e in O.engines:
+        if isinstance(e, NewtonIntegrator):
+            e.damping = d
+
+
+def quench(loading: Loading, on: bool) -> None:
+    """The quench's dampers (Loading: quench_damping's viscosities and quench_local_damping) on, or off: the paper's law."""
+    if on:
+        set_viscosity(*loading.quench_damping(), loading.kr_viscous * O.materials[0].kn)
+        set_local_damping(loading.quench_local_damping)
+    else:
+        set_viscosity(0.0, 0.0)
+        set_local_damping(0.0)
 
 
 def fix_cell() -> None:
@@ -256,7 +274,6 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
     what = f"equilibrium at p = {p:.6g}"
     state = resumed(pauses, what)
     if state is None:
-        set_viscosity(0.0, 0.0)  # the paper's law while the packing rearranges
         set_pressure(p, loading)
     tol = tolerances(loading)
     f0 = current_f0()
@@ -267,6 +284,7 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
     progress = Progress(label or f"p = {p:.4g}")
     if state is None:
         state = {"quench_step": O.iter + round(loading.quench_time * t / O.dt), "quenched": False}
+    quench(loading, state["quenched"])  # the paper's law while the packing rearranges; a resumed pause as it was
     last = {}
 
     def check():
@@ -279,7 +297,7 @@ def equilibrate(p: float, loading: Loading, label: str = "", max_time: float | N
         if rate >= strain_rate["max"]:
             strain_rate.update(max=rate, limit=rate_limit)
         if not state["quenched"] and (quenchable(r.ratios(tol), rate, rate_limit) or O.iter >= state["quench_step"]):
-            set_viscosity(*loading.quench_damping(), loading.kr_viscous * O.materials[0].kn)
+            quench(loading, True)
             state["quenched"] = True
         return r.equilibrated(tol), r
 

@@ -270,6 +270,15 @@ class Loading:
                     step P* 0.01 -> 0.0133: equilibrium after 16 T0 at 2 against 32 T0 at
                     0.59).
     quench_time     longest time, in inertial times, before e_t and e_r are switched on.
+    quench_local_damping
+                    Cundall's non-viscous damping (YADE's NewtonIntegrator.damping: each
+                    component of a disk's acceleration scaled by 1 - d sign(a v), v its
+                    velocity relative to the cell's affine field), switched on with the
+                    quench viscosities, NOT in the paper; 0, the default: none.  It
+                    vanishes at rest, as they do.  The contact viscosities damp a mode
+                    in proportion to its frequency, and the gel's slowest collective
+                    modes (its long arms bending) are left nearly undamped; this one
+                    takes the same share of every mode's energy per cycle.  In [0, 1).
     stop_free_spins at every equilibrium check, set to zero the spin of disks without any
                     interaction (measure.stop_free_spins): nothing damps it, it carries no
                     force, and in a cohesionless packing with RR (N = 1400) the spin of
@@ -318,6 +327,7 @@ class Loading:
     kr_viscous: float = 1e-4
     stop_free_spins: bool = True
     quench_time: float = 1000.0
+    quench_local_damping: float = 0.0
     tol_force: float = 1e-5
     tol_moment: float = 1e-5
     tol_stress: float = 1e-5
@@ -352,6 +362,7 @@ class Loading:
         _check(0 < self.e_r <= 1, f"e_r must be in (0, 1], got {self.e_r}")
         _check(self.quench_zeta is None or self.quench_zeta > 0, f"quench_zeta must be > 0 (or None), got {self.quench_zeta}")
         _check(self.kr_viscous >= 0, f"kr_viscous must be >= 0, got {self.kr_viscous}")
+        _check(0 <= self.quench_local_damping < 1, f"quench_local_damping must be in [0, 1), got {self.quench_local_damping}")
         _check(isinstance(self.stop_free_spins, bool), f"stop_free_spins must be True or False, got {self.stop_free_spins!r}")
         _check(self.history_at is None or self.history_at >= 0, f"history_at must be >= 0, got {self.history_at}")
         _check(self.pause_interval >= 0, f"pause_interval must be >= 0 (0: no pauses), got {self.pause_interval}")

@@ -65,7 +65,7 @@ def aggregate(loading: Loading, label: str = "aggregation", pauses: pause.Pauses
     state = compression.resumed(pauses, what)
     if state is None:
         compression.fix_cell()
-        compression.set_viscosity(0.0, 0.0)  # the paper's law: normal viscosity only
+        compression.quench(loading, False)  # the paper's law: normal viscosity only
     interval = max(1, round(loading.check_interval / O.dt))
     progress = compression.Progress(label)
     counts = {}
