@@ -14,6 +14,8 @@ three times (medians):
     against YADE's stock InteractionLoop, PeriTriaxController and NewtonIntegrator, at N and 4 N;
   - the plugin's one-pass interaction loop (InteractionLoop2D) against YADE's InteractionLoop, the other
     engines the plugin's, at N and 4 N;
+  - the plugin scene with the quench's local damping (Loading.quench_local_damping; NewtonIntegrator2D then takes
+    YADE's general path) against none;
   - the plugin's cell controller (PeriStressController2D, its stress summed during the interaction
     loop by DiagonalStressCb) against YADE's PeriTriaxController (the same equations and trajectory,
     its own pass over the interactions) in the same scene;
@@ -88,13 +90,14 @@ def build(s: dict, law_kind: str) -> None:
     """The scene of state s with the plugin law ('plugin'), the plugin law under YADE's
     PeriTriaxController ('plugin-yadecell') or under YADE's InteractionLoop ('plugin-yadeloop'), the plugin
     law with YADE's stock engines in place of the plugin's (InteractionLoop, PeriTriaxController and
-    NewtonIntegrator: 'plugin-stock', the scene before the speed work) or YADE's linear law under YADE's
-    InteractionLoop ('builtin')."""
+    NewtonIntegrator: 'plugin-stock', the scene before the speed work), the plugin scene with the quench's local
+    damping LOCAL_DAMPING ('plugin-damped': NewtonIntegrator2D on YADE's general path) or YADE's linear law under
+    YADE's InteractionLoop ('builtin')."""
     law = ContactLaw(**s["meta"]["law"])
     loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
     O.reset()
     scene.periodic_cell(*s["cell"])
-    if law_kind in ("plugin", "plugin-yadecell", "plugin-yadeloop", "plugin-stock"):
+    if law_kind in ("plugin", "plugin-yadecell", "plugin-yadeloop", "plugin-stock", "plugin-damped"):
         mat = scene.material(law)
         O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
     else:
@@ -117,6 +120,8 @@ def build(s: dict, law_kind: str) -> None:
         scene.yade_engines()
     if law_kind == "plugin-yadeloop":  # YADE's loop with the same functors and callback
         O.engines = [scene.loop_like(e, InteractionLoop) if isinstance(e, InteractionLoop2D) else e for e in O.engines]
+    if law_kind == "plugin-damped":
+        compression.set_local_damping(LOCAL_DAMPING)
     compression.advance(50)  # contacts detected, collider warmed up
 
 
@@ -227,7 +232,10 @@ run {steps}
 
 
 #: the parts of the benchmark, in the order they run
-PARTS = ("law", "cell", "loop", "stock", "sizes", "threads", "engines", "check", "lammps")
+PARTS = ("law", "cell", "loop", "stock", "damping", "sizes", "threads", "engines", "check", "lammps")
+
+#: the local damping of the "damping" part (Loading.quench_local_damping, as the quench-zeta table's ld0.7 rows)
+LOCAL_DAMPING = 0.7
 
 
 def main(argv):
@@ -270,6 +278,10 @@ def main(argv):
             r = alternate(t, "plugin", t, other, max(300, a.steps // (nx * ny)))
             r["speedup"] = r["a_steps_s"] / r["b_steps_s"]
             res[part][len(t["radius"])] = r
+    if "damping" in parts:
+        print(f"the quench's local damping {LOCAL_DAMPING} (YADE's general integrator path) against none ...", flush=True)
+        res["damping"] = alternate(s, "plugin", s, "plugin-damped", a.steps)
+        res["damping"]["cost_ratio"] = res["damping"]["a_steps_s"] / res["damping"]["b_steps_s"]
     if "sizes" in parts:
         res["sizes"] = {}
         for nx, ny in ((1, 1), (2, 2), (4, 2)):
@@ -316,6 +328,9 @@ def markdown(r: dict) -> str:
         lines += [f"| plugin law under YADE's InteractionLoop, N = {r['n']} | {law['a_steps_s']:.0f} steps/s, {law['a_updates_s']:.3g} contact updates/s |",
                   f"| Law2_ScGeom_FrictPhys_CundallStrack, same packing, same loop | {law['b_steps_s']:.0f} steps/s |",
                   f"| cost of the plugin / built-in law (target <= 1.15) | {law['cost_ratio']:.3f} |"]
+    if "damping" in r:
+        lines.append(f"| cost of a step with the quench's local damping {LOCAL_DAMPING} / without (NewtonIntegrator2D's general path) | "
+                     f"{r['damping']['cost_ratio']:.3f} ({r['damping']['b_steps_s']:.0f} against {r['damping']['a_steps_s']:.0f} steps/s) |")
     if "cell" in r:
         lines.append(f"| cell controller: PeriStressController2D / PeriTriaxController, steps per second | {r['cell']['speedup']:.3f} "
                      f"({r['cell']['a_steps_s']:.0f} against {r['cell']['b_steps_s']:.0f}) |")
