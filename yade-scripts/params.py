@@ -276,9 +276,11 @@ class Loading:
                     velocity relative to the cell's affine field), switched on with the
                     quench viscosities, NOT in the paper; 0, the default: none.  It
                     vanishes at rest, as they do.  The contact viscosities damp a mode
-                    in proportion to its frequency, and the gel's slowest collective
-                    modes (its long arms bending) are left nearly undamped; this one
-                    takes the same share of every mode's energy per cycle.  In [0, 1).
+                    in proportion to its frequency, which leaves a gel's slowest
+                    collective modes (most likely its long arms bending) nearly
+                    undamped; this one takes the same share of every mode's energy per
+                    cycle (with the large RR: 4.4-5.6 times fewer steps to equilibrium
+                    at d = 0.7, quench-zeta table).  In [0, 1).
     stop_free_spins at every equilibrium check, set to zero the spin of disks without any
                     interaction (measure.stop_free_spins): nothing damps it, it carries no
                     force, and in a cohesionless packing with RR (N = 1400) the spin of
