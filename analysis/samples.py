@@ -50,10 +50,15 @@ def load_samples(root) -> pd.DataFrame:
     """Every stage row of every sample under root (results/<study>/<sample>/summary.csv); `source`: see source_of.
 
     `sample` is the folder's name, which the report's tables and figures group by; a name that two studies share
-    becomes <study>/<sample> in both, so that their samples stay apart (in_file_name: how figure files write it)."""
+    becomes <study>/<sample> in both, so that their samples stay apart (in_file_name: how figure files write it).
+    A folder with stages copied into it (as the quench-zeta rows start) but not run yet has no parameters.json: it is
+    left out, with a warning."""
     frames = []
     for summary in sorted(Path(root).glob("*/*/summary.csv")):
         folder = summary.parent
+        if not (folder / "parameters.json").is_file():
+            print(f"warning: {folder}: a summary.csv without parameters.json (not run yet): left out", file=sys.stderr)
+            continue
         params = parameters(folder)
         df = pd.read_csv(summary)
         for k, v in case_of(params).items():

@@ -293,3 +293,14 @@ def test_a_gradual_moist_tamping_lists_each_fraction_with_its_contact_changes(tm
     assert ("  - F0 removed in 2 steps at P* = 10 (units of the initial F0): F0 = 0.5: Phi 0.7805, 0 lost, 0 created; "
             "F0 = 0: Phi 0.7811, 4 lost, 0 created") in lines
     assert "  - unloaded without adhesion: Phi 0.7811 -> 0.7830; its largest compaction, P / K_N = 0.0001 -> 1e-05: +0.0019" in lines
+
+
+def test_a_folder_with_copied_stages_but_not_run_yet_is_left_out_with_a_warning(tmp_path, capsys):
+    """A quench-zeta row's folder holds its copied summary rows before its run writes parameters.json."""
+    write_sample(tmp_path / "series" / "t2", ContactLaw(), Preparation(kind="type2"), [summary_row("00-load-p0.01", 0.01, 0.5)], {})
+    copied = tmp_path / "series" / "t2-copy"
+    copied.mkdir()
+    (copied / "summary.csv").write_text((tmp_path / "series" / "t2" / "summary.csv").read_text())
+    df = load_samples(tmp_path)
+    assert list(df["sample"].unique()) == ["t2"]
+    assert "t2-copy: a summary.csv without parameters.json (not run yet): left out" in capsys.readouterr().err
