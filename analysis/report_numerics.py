@@ -617,29 +617,30 @@ def cell_dynamics(df: pd.DataFrame, paper_phi: dict) -> list[str]:
 def quench_zeta(df: pd.DataFrame, table: Path = TABLES / "quench-zeta.table") -> list[str]:
     """The quench's damping ratio side by side (yade-scripts/tables/quench-zeta.table): the rows of one sample (one
     kind, N, seed and law) start from the same copied states and run the later stages each with its own damping ratio
-    (Loading.quench_damping).  Per stage, each row's simulated time to equilibrium, steps and Phi; a stage whose row is
-    the same in every run that has it (the same iteration and steps: a copied state) shows once, as shared, and the
-    totals are those of the other stages, against the default quench's on the stages both ran."""
+    (Loading.quench_damping) and local damping (Loading.quench_local_damping).  Per stage, each row's simulated time
+    to equilibrium, steps and Phi; a stage whose row is the same in every run that has it (the same iteration, steps
+    and Phi: a copied state) shows once, as shared, and the totals are those of the other stages, against the default
+    quench's on the stages both ran (its last row in the table: a rerun under a newer revision is appended)."""
     rows = check_table(table)
     sel = df[df.study == table.stem] if len(df) else df
     groups = {}
     for r in rows:
         groups.setdefault((r.prep.kind, r.prep.n, r.prep.seed, r.law.mur_over_a, r.law.kr_over_kn_a2), []).append(r)
-    default_zeta = Loading().quench_damping()[0]
+    default = Loading()
     lines = []
     for (kind, n, seed, mur, kr), members in groups.items():
         runs = {r.description: sel[sel["sample"] == r.description] if len(sel) else sel for r in members}
-        zeta = {r.description: r.loading.quench_damping()[0] for r in members}
+        quench = {r.description: (r.loading.quench_damping()[0], r.loading.quench_local_damping) for r in members}
         lines += [f"{kind}, N = {n}, seed {seed}, mu_R/a = {mur:g}, K_R / (K_N a^2) = {kr:g}; each cell: simulated time [T0], "
                   "steps [M], Phi (missing: not run yet).", "",
-                  "| stage | " + " | ".join(f"{d} (zeta = {zeta[d]:.2g})" for d in runs) + " |",
+                  "| stage | " + " | ".join(f"{d} (zeta = {z:.2g}" + (f", local damping {ld:g})" if ld else ")") for d, (z, ld) in quench.items()) + " |",
                   "|---|" + "---|" * len(runs)]
         names = list(dict.fromkeys(st for g in runs.values() for st in g.stage))
         own = {d: {} for d in runs}  # each run's stages not shared: stage -> (simulated time, steps)
         for st in names:
             cells = {d: g[g.stage == st].iloc[0] if (g.stage == st).any() else None for d, g in runs.items()}
             done = [c for c in cells.values() if c is not None]
-            if len(done) > 1 and len({(int(c.iter), int(c.steps)) for c in done}) == 1:
+            if len(done) > 1 and len({(int(c.iter), int(c.steps), float(c.phi)) for c in done}) == 1:
                 c = done[0]
                 lines.append(f"| {st} | shared: {c.sim_time:.0f}, {c.steps / 1e6:.2f}, {c.phi:.4f} |" + " |" * (len(runs) - 1))
                 continue
@@ -648,7 +649,7 @@ def quench_zeta(df: pd.DataFrame, table: Path = TABLES / "quench-zeta.table") ->
                     own[d][st] = (float(c.sim_time), int(c.steps))
             lines.append(f"| {st} | " + " | ".join("missing" if c is None else f"{c.sim_time:.0f}, {c.steps / 1e6:.2f}, {c.phi:.4f}"
                                                     for c in cells.values()) + " |")
-        ref = next((d for d in runs if zeta[d] == default_zeta), None)
+        ref = next((d for d in reversed(runs) if quench[d] == (default.quench_damping()[0], default.quench_local_damping)), None)
 
         def total(d):
             t, k = sum(v[0] for v in own[d].values()), sum(v[1] for v in own[d].values())

@@ -177,24 +177,28 @@ def test_the_work_left_is_the_reference_samples_stages_scaled_to_the_samples_siz
 
 
 def test_the_quench_table_pairs_the_runs_of_a_sample_and_counts_only_the_stages_they_do_not_share(tmp_path):
-    """Two runs of one sample share its first stage (copied: the same iteration and steps); on the next two the damped
-    one takes 2000 and 3000 steps, the default 1000 and 1000, and a third run has not started: the shared stage is shown
-    once and left out of the totals; the ratio is taken on the stages both ran."""
+    """Three runs of one sample share its first stage (copied: the same iteration, steps and Phi); on the next two the
+    damped one (b) takes 2000 and 3000 steps, the default a 1000 and 1000, and its rerun a2 (the last default row: the
+    reference) 1000 and 3000; c and d have not started.  The shared stage is shown once and left out of the totals;
+    the ratios are taken against a2 on the stages both ran."""
     table = tmp_path / "zeta.table"
-    table.write_text("description kind n seed quench_zeta\n"
-                     "a 'type2' 400 7 None\nb 'type2' 400 7 2.0\nc 'type2' 400 7 0.2\nother 'type2' 400 8 None\n")
-    steps = {"a": (500, 1000, 1000), "b": (500, 2000, 3000)}
+    table.write_text("description kind n seed quench_zeta quench_local_damping\n"
+                     "a 'type2' 400 7 None 0\nb 'type2' 400 7 2.0 0\nc 'type2' 400 7 0.2 0\nd 'type2' 400 7 None 0.7\n"
+                     "a2 'type2' 400 7 None 0\nother 'type2' 400 8 None 0\n")
+    steps = {"a": (500, 1000, 1000), "b": (500, 2000, 3000), "a2": (500, 1000, 3000)}
     for name, (k0, k1, k2) in steps.items():
         folder = tmp_path / "zeta" / name
         rows = [dict(summary_row("prep-p0", 0.0, 0.36, branch="prep"), steps=k0, iter=k0, sim_time=5.0),
                 dict(summary_row("00-load-p0.01", 0.01, 0.55), steps=k1, iter=k0 + k1, sim_time=k1 / 100),
                 dict(summary_row("01-load-p0.01334", 0.01334, 0.56), steps=k2, iter=k0 + k1 + k2, sim_time=k2 / 100)]
         write_sample(folder, ContactLaw(), Preparation(kind="type2", n=400, seed=7), rows, {},
-                     Loading(quench_zeta=None if name == "a" else 2.0))
+                     Loading(quench_zeta=2.0 if name == "b" else None))
     lines = numerics.quench_zeta(load_samples(tmp_path), table)
     text = "\n".join(lines)
-    assert f"| a (zeta = {Loading().quench_damping()[0]:.2g}) | b (zeta = 2) | c (zeta = 0.2) |" in text
-    assert "| prep-p0 | shared: 5, 0.00, 0.3600 | | |" in text
-    assert "| 00-load-p0.01 | 10, 0.00, 0.5500 | 20, 0.00, 0.5500 | missing |" in text
-    assert "| not shared, in all | 20, 0.00 | 50, 0.01 (2.50 of the default's steps on the 2 stages both ran) | missing |" in text
+    z = f"{Loading().quench_damping()[0]:.2g}"
+    assert f"| a (zeta = {z}) | b (zeta = 2) | c (zeta = 0.2) | d (zeta = {z}, local damping 0.7) | a2 (zeta = {z}) |" in text
+    assert "| prep-p0 | shared: 5, 0.00, 0.3600 | | | | |" in text
+    assert "| 00-load-p0.01 | 10, 0.00, 0.5500 | 20, 0.00, 0.5500 | missing | missing | 10, 0.00, 0.5500 |" in text
+    assert ("| not shared, in all | 20, 0.00 (0.50 of the default's steps on the 2 stages both ran) | "
+            "50, 0.01 (1.25 of the default's steps on the 2 stages both ran) | missing | missing | 40, 0.00 |") in text
     assert text.count("not shared, in all") == 2  # one table per sample: seed 8 is another
