@@ -182,15 +182,16 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
 
 #: numerical settings that must be the defaults for a sample to enter the steps-against-N table
 DEFAULT_NUMERICS = ("dt_safety", "i_a", "cell_mass", "cell_damping", "tol_force", "tol_moment", "tol_stress", "tol_kinetic",
-                    "check_interval", "e_t", "e_r", "quench_zeta", "p_factor")
+                    "check_interval", "e_t", "e_r", "quench_zeta", "quench_local_damping", "p_factor")
 
 
 def default_numerics(params: dict, free: tuple = ()) -> bool:
     """Whether a sample's parameters (parameters.json) have kappa at the paper's value and every numerical setting
-    (DEFAULT_NUMERICS) at its default but those in `free`."""
+    (DEFAULT_NUMERICS) at its default but those in `free`; a setting added since the sample ran is at its default
+    (study.py accepts it only there)."""
     loading0 = Loading()
     return (params["law"]["kappa"] == ContactLaw().kappa
-            and all(params["loading"].get(k) == getattr(loading0, k) for k in DEFAULT_NUMERICS if k not in free))
+            and all(params["loading"].get(k, getattr(loading0, k)) == getattr(loading0, k) for k in DEFAULT_NUMERICS if k not in free))
 
 
 def main_series_numerics(params: dict, free: tuple = ()) -> bool:
@@ -256,15 +257,20 @@ def stage_key(name: str) -> tuple:
     return name, None
 
 
-def reference_samples(case: dict, finished: list[pd.DataFrame]) -> list[pd.DataFrame]:
+def reference_samples(case: dict, finished: list[pd.DataFrame]) -> list[list[pd.DataFrame]]:
     """Of the finished samples with default numerics (default_numerics), those most like a sample of `case`
-    (samples.case_of): the same kind and V0/V*, the same mu_R/a if any has it, and of those the N closest to its."""
+    (samples.case_of), as pools from the most alike on: those of the same kind and V0/V* and the same mu_R/a, then
+    those of any mu_R/a (each pool its samples of the N closest to the case's); a stage is estimated from the first
+    pool that has it (a short numerics study of the same mu_R/a has only its first stages)."""
     like = [f for f in finished if (f.kind.iloc[0], f.v0_over_vstar.iloc[0]) == (case["kind"], case["v0_over_vstar"])]
-    like = [f for f in like if f.mur_over_a.iloc[0] == case["mur_over_a"]] or like
-    if not like:
-        return []
-    distance = {id(f): abs(math.log(f.n.iloc[0] / case["n"])) for f in like}
-    return [f for f in like if distance[id(f)] == min(distance.values())]
+    pools = []
+    for pool in ([f for f in like if f.mur_over_a.iloc[0] == case["mur_over_a"]], like):
+        if pool:
+            distance = {id(f): abs(math.log(f.n.iloc[0] / case["n"])) for f in pool}
+            nearest = [f for f in pool if distance[id(f)] == min(distance.values())]
+            if [id(f) for f in nearest] not in [[id(f) for f in p] for p in pools]:
+                pools.append(nearest)
+    return pools
 
 
 def step_speed(done) -> tuple[float, int]:
@@ -282,7 +288,8 @@ def step_speed(done) -> tuple[float, int]:
 def work_left(df: pd.DataFrame, results: Path) -> list[str]:
     """The unfinished samples under `results` (fewer stages done than planned, samples.planned_stages; also those
     with none done yet), each with an estimate of its steps and one-core wall time left: each stage left as the mean
-    of the same stage (stage_key; a pressure within a sixteenth of a decade) in its reference_samples, their simulated
+    of the same stage (stage_key; a pressure within a sixteenth of a decade) in the first of its reference_samples'
+    pools that has it (the samples used are listed), their simulated
     time scaled from their N to its by N^STEPS_EXPONENT and counted in steps of the sample's own time step (that of
     its stages done, the references' if none: a large K_R takes a shorter one), each step at the cost of a
     reference's step of one disk times N, over the sample's own speed against the references' (step_speed, on the
@@ -304,12 +311,19 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
         if not left:
             continue
         case = case_of(parameters(folder))
-        n, pool = case["n"], reference_samples(case, finished)
+        n, pools = case["n"], reference_samples(case, finished)
+        used = set()
 
-        def refs(name):  # (steps, wall time, N, simulated time) of the pool's stages like `name`
+        def refs(name, record=False):  # (steps, wall time, N, simulated time) of the first pool's stages like `name`
             branch, logp = stage_key(name)
-            return [r for f in pool for (b, lp), *r in zip(keys[id(f)], f.steps, f.wall_time_s, f.n, f.sim_time)
-                    if b == branch and (logp is None or abs(lp - logp) < 1 / 16)]
+            for pool in pools:
+                found = [(f["sample"].iloc[0], r) for f in pool for (b, lp), *r in zip(keys[id(f)], f.steps, f.wall_time_s, f.n, f.sim_time)
+                         if b == branch and (logp is None or abs(lp - logp) < 1 / 16)]
+                if found:
+                    if record:
+                        used.update(sample for sample, _ in found)
+                    return [r for _, r in found]
+            return []
 
         own = [] if g is None else [(row.steps, row.wall_time_s, n, [r[:3] for r in refs(row.stage)]) for row in g.itertuples()]
         speed, shared = step_speed([o for o in own if o[3]])
@@ -317,7 +331,7 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
         steps = wall = 0.0
         unknown = 0
         for name in left:
-            like = refs(name)
+            like = refs(name, record=True)
             if not like:
                 unknown += 1
                 continue
@@ -326,7 +340,7 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
             est = [((r_t / dt) if dt else r_steps) * (n / r_n) ** STEPS_EXPONENT for r_steps, _, r_n, r_t in like]
             steps += np.mean(est)
             wall += np.mean([k * n * r_wall / (r_steps * r_n) for k, (r_steps, r_wall, r_n, _) in zip(est, like)]) / speed
-        refs_of = ", ".join(sorted(f["sample"].iloc[0] for f in pool)) or "none"
+        refs_of = ", ".join(sorted(used)) or "none"
         pace = f"{speed:.2f} ({shared})" if shared else "none done: 1"
         lines.append(f"| {folder.parent.name} | {folder.name} | {n} | {len(left)} of {len(names)} | {refs_of} | {pace} | {steps / 1e6:.1f} | "
                      f"{wall / 3600:.1f} | {unknown} |")

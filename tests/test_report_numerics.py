@@ -176,6 +176,31 @@ def test_the_work_left_is_the_reference_samples_stages_scaled_to_the_samples_siz
     assert not any(l.startswith(("| series | ref |", "| series | dt |")) for l in lines)  # finished
 
 
+def test_a_stage_the_samples_of_its_own_rr_lack_is_estimated_from_the_samples_of_any_rr(tmp_path):
+    """A finished large-RR sample with its first stage only (a short numerics study) and a finished one of the main
+    series' RR with both: a large-RR sample with none done takes its first stage from the first, its second from the
+    other, and lists both."""
+    cost = {"00-load-p0.01": 1e6, "01-load-p0.01334": 3e6}
+
+    def sample(name, mur, planned, done, seed):
+        rows = [dict(summary_row(st, float(st.split("-p")[1]), 0.5), steps=cost[st], wall_time_s=cost[st] / 1e4, sim_time=cost[st] * 1e-4)
+                for st in done]
+        folder = tmp_path / "series" / name
+        write_sample(folder, ContactLaw(mur_over_a=mur, kr_over_kn_a2=1.0 if mur == 0.5 else 1e-4),
+                     Preparation(kind="type2", n=100, seed=seed), rows, {})
+        (folder / "stages.json").write_text(json.dumps([dict(stage=st) for st in planned]))
+        if not done:
+            (folder / "summary.csv").unlink()
+
+    both = list(cost)
+    sample("short-large", 0.5, both[:1], both[:1], 1)
+    sample("main", 0.005, both, both, 2)
+    sample("large", 0.5, both, [], 3)
+    lines = numerics.work_left(load_samples(tmp_path), tmp_path)
+    large = next(l for l in lines if l.startswith("| series | large |")).split(" | ")
+    assert large[4] == "main, short-large" and float(large[6]) == 4.0 and large[8].rstrip(" |") == "0"
+
+
 def test_the_quench_table_pairs_the_runs_of_a_sample_and_counts_only_the_stages_they_do_not_share(tmp_path):
     """Three runs of one sample share its first stage (copied: the same iteration, steps and Phi); on the next two the
     damped one (b) takes 2000 and 3000 steps, the default a 1000 and 1000, and its rerun a2 (the last default row: the
