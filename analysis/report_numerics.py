@@ -449,7 +449,7 @@ def first_compressions(df: pd.DataFrame, results: Path) -> pd.DataFrame:
     for _, x in first.iterrows():
         params = parameters(x.folder)
         if main_series_numerics(params, free=("cell_mass",)):
-            rows.append(dict(sample=f"{x.study}/{x['sample']}", n=int(x.n), seed=int(x.seed), cell_mass=params["loading"]["cell_mass"], source="stage",
+            rows.append(dict(sample=f"{x.study}/{x['sample']}", n=int(x.n), seed=int(x.seed), cell_mass=params["loading"].get("cell_mass", Loading().cell_mass), source="stage",
                              phi=x.phi, duration=x.sim_time, rate=x.get("max_rate_over_limit", math.nan), peak=math.nan, peak_1t=math.nan))
     for runs in sorted(Path(results).glob("one-step/*/runs.csv")):
         r = pd.read_csv(runs)
