@@ -262,15 +262,12 @@ def reference_samples(case: dict, finished: list[pd.DataFrame]) -> list[list[pd.
     (samples.case_of), as pools from the most alike on: those of the same kind and V0/V* and the same mu_R/a, then
     those of any mu_R/a (each pool its samples of the N closest to the case's); a stage is estimated from the first
     pool that has it (a short numerics study of the same mu_R/a has only its first stages)."""
+    def nearest(pool):
+        distance = {id(f): abs(math.log(f.n.iloc[0] / case["n"])) for f in pool}
+        return [f for f in pool if distance[id(f)] == min(distance.values())]
+
     like = [f for f in finished if (f.kind.iloc[0], f.v0_over_vstar.iloc[0]) == (case["kind"], case["v0_over_vstar"])]
-    pools = []
-    for pool in ([f for f in like if f.mur_over_a.iloc[0] == case["mur_over_a"]], like):
-        if pool:
-            distance = {id(f): abs(math.log(f.n.iloc[0] / case["n"])) for f in pool}
-            nearest = [f for f in pool if distance[id(f)] == min(distance.values())]
-            if [id(f) for f in nearest] not in [[id(f) for f in p] for p in pools]:
-                pools.append(nearest)
-    return pools
+    return [nearest(pool) for pool in ([f for f in like if f.mur_over_a.iloc[0] == case["mur_over_a"]], like) if pool]
 
 
 def step_speed(done) -> tuple[float, int]:
@@ -312,34 +309,32 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
             continue
         case = case_of(parameters(folder))
         n, pools = case["n"], reference_samples(case, finished)
-        used = set()
 
-        def refs(name, record=False):  # (steps, wall time, N, simulated time) of the first pool's stages like `name`
+        def refs(name):  # (sample, steps, wall time, N, simulated time) of the first pool's stages like `name`
             branch, logp = stage_key(name)
             for pool in pools:
-                found = [(f["sample"].iloc[0], r) for f in pool for (b, lp), *r in zip(keys[id(f)], f.steps, f.wall_time_s, f.n, f.sim_time)
+                found = [(f["sample"].iloc[0], *r) for f in pool for (b, lp), *r in zip(keys[id(f)], f.steps, f.wall_time_s, f.n, f.sim_time)
                          if b == branch and (logp is None or abs(lp - logp) < 1 / 16)]
                 if found:
-                    if record:
-                        used.update(sample for sample, _ in found)
-                    return [r for _, r in found]
+                    return found
             return []
 
-        own = [] if g is None else [(row.steps, row.wall_time_s, n, [r[:3] for r in refs(row.stage)]) for row in g.itertuples()]
+        own = [] if g is None else [(row.steps, row.wall_time_s, n, [r[1:4] for r in refs(row.stage)]) for row in g.itertuples()]
         speed, shared = step_speed([o for o in own if o[3]])
         dt = g.sim_time.sum() / g.steps.sum() if g is not None else None  # its time step (K_R may make it another)
         steps = wall = 0.0
-        unknown = 0
+        unknown, used = 0, set()
         for name in left:
-            like = refs(name, record=True)
+            like = refs(name)
             if not like:
                 unknown += 1
                 continue
+            used.update(r[0] for r in like)
             # each reference stage's simulated time scaled to N, in the sample's steps, at the reference's cost of a
             # disk-step over the sample's speed
-            est = [((r_t / dt) if dt else r_steps) * (n / r_n) ** STEPS_EXPONENT for r_steps, _, r_n, r_t in like]
+            est = [((r_t / dt) if dt else r_steps) * (n / r_n) ** STEPS_EXPONENT for _, r_steps, _, r_n, r_t in like]
             steps += np.mean(est)
-            wall += np.mean([k * n * r_wall / (r_steps * r_n) for k, (r_steps, r_wall, r_n, _) in zip(est, like)]) / speed
+            wall += np.mean([k * n * r_wall / (r_steps * r_n) for k, (_, r_steps, r_wall, r_n, _) in zip(est, like)]) / speed
         refs_of = ", ".join(sorted(used)) or "none"
         pace = f"{speed:.2f} ({shared})" if shared else "none done: 1"
         lines.append(f"| {folder.parent.name} | {folder.name} | {n} | {len(left)} of {len(names)} | {refs_of} | {pace} | {steps / 1e6:.1f} | "
@@ -640,7 +635,7 @@ def quench_zeta(df: pd.DataFrame, table: Path = TABLES / "quench-zeta.table") ->
     groups = {}
     for r in rows:
         groups.setdefault((r.prep.kind, r.prep.n, r.prep.seed, r.law.mur_over_a, r.law.kr_over_kn_a2), []).append(r)
-    default = Loading()
+    default = (Loading().quench_damping()[0], Loading().quench_local_damping)  # (zeta, local damping) of the default quench
     lines = []
     for (kind, n, seed, mur, kr), members in groups.items():
         runs = {r.description: sel[sel["sample"] == r.description] if len(sel) else sel for r in members}
@@ -663,7 +658,7 @@ def quench_zeta(df: pd.DataFrame, table: Path = TABLES / "quench-zeta.table") ->
                     own[d][st] = (float(c.sim_time), int(c.steps))
             lines.append(f"| {st} | " + " | ".join("missing" if c is None else f"{c.sim_time:.0f}, {c.steps / 1e6:.2f}, {c.phi:.4f}"
                                                     for c in cells.values()) + " |")
-        ref = next((d for d in reversed(runs) if quench[d] == (default.quench_damping()[0], default.quench_local_damping)), None)
+        ref = next((d for d in reversed(runs) if quench[d] == default), None)
 
         def total(d):
             t, k = sum(v[0] for v in own[d].values()), sum(v[1] for v in own[d].values())
