@@ -32,20 +32,27 @@ def relative_tangential_velocity():
     return (s2.vel[1] - s1.vel[1]) - (0.5 * s1.angVel[2] + 0.5 * s2.angVel[2])
 
 
+def swing_extrema(value, count, max_steps):
+    """The first `count` successive extrema of value() (a function of the scene), stepping one step at a time, at most
+    max_steps steps."""
+    extrema, prev, rising = [], value(), None
+    for _ in range(max_steps):
+        td.steps(1)
+        u = value()
+        if rising is not None and (u > prev) != rising:
+            extrema.append(prev)
+        rising, prev = u > prev, u
+        if len(extrema) == count:
+            break
+    return extrema
+
+
 @pytest.mark.parametrize("e_t", [0.1, 0.5])
 def test_a_tangential_oscillation_decays_by_e_t_every_half_period(e_t):
     """u_t of two disks is a 1D oscillator of mass m_red/3 (1/m + r^2/I = 3/m): successive extrema of du_t/dt scale by e_T."""
     phys = bonded_pair(ContactLaw(mu=100.0), e_t=e_t)  # no sliding
     O.bodies[1].state.vel = Vector3(0, 1e-4, 0)
-    extrema, prev, rising = [], relative_tangential_velocity(), None
-    for _ in range(20000):
-        td.steps(1)
-        u = relative_tangential_velocity()
-        if rising is not None and (u > prev) != rising:
-            extrema.append(prev)
-        rising, prev = u > prev, u
-        if len(extrema) == 3:
-            break
+    extrema = swing_extrema(relative_tangential_velocity, 3, 20000)
     ratios = [abs(b / a) for a, b in zip(extrema, extrema[1:])]
     # 0.097 for e_T = 0.1: the viscous force uses the half-step velocity (no extrapolation, unlike the normal one)
     assert ratios == pytest.approx([e_t, e_t], rel=0.05)
@@ -161,16 +168,7 @@ def normal_swing_extrema(law, d, count=4):
     td.steps(1)
     i = O.interactions[0, 1]
     h_eq = 1.0 / law.kappa  # F0 / K_N, a = F0 = 1
-    extrema, prev, rising = [], i.geom.penetrationDepth - h_eq, None
-    for _ in range(200000):
-        td.steps(1)
-        u = i.geom.penetrationDepth - h_eq
-        if rising is not None and (u > prev) != rising:
-            extrema.append(prev)
-        rising, prev = u > prev, u
-        if len(extrema) == count:
-            break
-    return extrema
+    return swing_extrema(lambda: i.geom.penetrationDepth - h_eq, count, 200000)
 
 
 @pytest.mark.parametrize("kappa", [1e4, 1e5])
