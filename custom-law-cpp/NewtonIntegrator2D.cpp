@@ -10,7 +10,7 @@ YADE_PLUGIN((NewtonIntegrator2D));
 
 bool NewtonIntegrator2D::planarStep()
 {
-	if (damping != 0 || gravity != Vector3r::Zero() || scene->trackEnergy || densityScaling || mask > 0 || scene->selectedBody >= 0) return false;
+	if (gravity != Vector3r::Zero() || scene->trackEnergy || densityScaling || mask > 0 || scene->selectedBody >= 0) return false;
 	if (warnNoForceReset && scene->forces.lastReset < scene->iter) return false; // NewtonIntegrator warns of the missing ForceResetter
 	const long n = scene->bodies->size();
 	if (n == clumpsCheckedFor) return true; // clumps and aspherical shapes come with new bodies
@@ -23,7 +23,15 @@ bool NewtonIntegrator2D::planarStep()
 	return true;
 }
 
-void NewtonIntegrator2D::integrate(const shared_ptr<Body>& b, bool homoDeformOn, bool convective)
+// NewtonIntegrator::cundallDamp2nd (inline in its own translation unit): each component of the acceleration a of a
+// body of velocity v shrinks by the factor 1 - d sign(a (v + dt a / 2))
+static inline void cundallDamp(const Real& d, const Real& dt, const Vector3r& vel, Vector3r& accel)
+{
+	for (int i = 0; i < 3; i++)
+		accel[i] *= 1 - d * math::sign(accel[i] * (vel[i] + 0.5 * dt * accel[i]));
+}
+
+void NewtonIntegrator2D::integrate(const shared_ptr<Body>& b, bool homoDeformOn, bool convective, bool damped)
 {
 	State*         state = b->state.get();
 	const Real&    dt    = scene->dt;
@@ -42,6 +50,11 @@ void NewtonIntegrator2D::integrate(const shared_ptr<Body>& b, bool homoDeformOn,
 				if (!(dofs & State::axisDOF(i, false))) linAccel[i] += f[i] / state->mass + gravity[i];
 				if (!(dofs & State::axisDOF(i, true))) angAccel[i] += m[i] / state->inertia[i];
 			}
+		}
+		if (damped && state->isDamped) { // on the velocity relative to the cell's affine field, as NewtonIntegrator
+			const Vector3r fluctVel = scene->isPeriodic ? scene->cell->bodyFluctuationVel(state->pos, state->vel, prevVelGrad) : state->vel;
+			cundallDamp(damping, dt, fluctVel, linAccel);
+			cundallDamp(damping, dt, state->angVel, angAccel);
 		}
 		if (convective) linAccel += prevVelGrad * state->vel;
 		state->vel += dt * linAccel;
@@ -84,7 +97,7 @@ void NewtonIntegrator2D::action()
 	for (Real& thrMaxVSq : threadMaxVelocitySq)
 		thrMaxVSq = 0;
 #endif
-	const bool homoDeformOn = periodic && homoDeform, convective = periodic && homoDeform > 1;
+	const bool homoDeformOn = periodic && homoDeform, convective = periodic && homoDeform > 1, damped = damping != 0;
 	// YADE_PARALLEL_FOREACH_BODY_BEGIN, with the Body, State and Bound objects of the next bodies asked for ahead
 	// (each lives in its own allocation)
 	BodyContainer& bodies = *scene->bodies;
@@ -103,7 +116,7 @@ void NewtonIntegrator2D::action()
 				__builtin_prefetch(next->state.get());
 				__builtin_prefetch(next->bound.get());
 			}
-		if (const shared_ptr<Body>& b = body(k)) integrate(b, homoDeformOn, convective);
+		if (const shared_ptr<Body>& b = body(k)) integrate(b, homoDeformOn, convective, damped);
 	}
 #ifdef YADE_OPENMP
 	for (const Real& thrMaxVSq : threadMaxVelocitySq)

@@ -1,7 +1,9 @@
 """The plugin's planar integrator (NewtonIntegrator2D) against YADE's NewtonIntegrator: the same bits for positions,
 velocities and spins, in a periodic cell that the controller shrinks (the homothetic and convective terms act),
-with frictional, rolling and adhesive contacts; and YADE's integrator for what the planar one does not handle."""
+with frictional, rolling and adhesive contacts, with and without Cundall's damping; and YADE's integrator for what
+the planar one does not handle."""
 import numpy as np
+import pytest
 from yade import O
 from yade.wrapper import ForceResetter, InsertionSortCollider, InteractionLoop, InteractionLoop2D, NewtonIntegrator, NewtonIntegrator2D
 
@@ -10,8 +12,9 @@ import preparation
 from params import ContactLaw, Loading, Preparation
 
 
-def compress(yade_newton: bool, steps: int = 20000):
-    """The cell-controller test's scene: a 120-disk fluid compressed to P* = 0.1 from rest."""
+def compress(yade_newton: bool, steps: int = 20000, damping: float = 0.0):
+    """The cell-controller test's scene: a 120-disk fluid compressed to P* = 0.1 from rest, with the integrator's
+    Cundall damping `damping`."""
     law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
     compression.set_pressure(0.1, loading)
@@ -20,6 +23,7 @@ def compress(yade_newton: bool, steps: int = 20000):
         engines = list(O.engines)
         engines[-1] = NewtonIntegrator(damping=0.0, gravity=(0, 0, 0), label="newton")
         O.engines = engines
+    compression.set_local_damping(damping)
     trace = []
     for _ in range(steps // 500):
         compression.advance(500)
@@ -41,8 +45,23 @@ def test_the_planar_integrator_gives_yades_trajectory_bit_for_bit_without_turnin
     assert not np.array_equal(ori_ref, ori)  # where YADE's integrator turns them
 
 
+@pytest.mark.parametrize("damping", [0.7, 0.1])
+def test_with_cundalls_damping_the_planar_integrator_still_gives_yades_trajectory(damping):
+    """The quench's local damping (Loading.quench_local_damping) on the planar path: the same bits as YADE's, which
+    applies it to the velocity relative to the cell's affine field, while the cell shrinks."""
+    trace, pos, vel, spin, ori = compress(yade_newton=False, steps=10000, damping=damping)
+    O.reset()
+    trace_ref, pos_ref, vel_ref, spin_ref, _ = compress(yade_newton=True, steps=10000, damping=damping)
+    O.reset()
+    undamped = compress(yade_newton=False, steps=10000)
+    assert trace[-1, 2] > 50 and not np.array_equal(pos, undamped[1])  # in contact, and the damping acted
+    for ours, yades in ((trace, trace_ref), (pos, pos_ref), (vel, vel_ref), (spin, spin_ref)):
+        assert np.array_equal(ours, yades)
+    assert np.array_equal(ori, np.tile(ori[0], (len(ori), 1)))  # the planar path ran (YADE's turns the disks)
+
+
 def test_what_the_planar_integrator_does_not_handle_goes_to_yades():
-    """With damping the step is YADE's own: a free disk slowed by Cundall's damping moves as under NewtonIntegrator."""
+    """With gravity the step is YADE's own: a free disk falling, slowed by Cundall's damping, moves as under NewtonIntegrator."""
     from yade import utils
 
     runs = []

@@ -14,8 +14,8 @@ three times (medians):
     against YADE's stock InteractionLoop, PeriTriaxController and NewtonIntegrator, at N and 4 N;
   - the plugin's one-pass interaction loop (InteractionLoop2D) against YADE's InteractionLoop, the other
     engines the plugin's, at N and 4 N;
-  - the plugin scene with the quench's local damping (Loading.quench_local_damping; NewtonIntegrator2D then takes
-    YADE's general path) against none;
+  - the plugin scene with the quench's local damping (Loading.quench_local_damping, on NewtonIntegrator2D's
+    planar path) against none;
   - the plugin's cell controller (PeriStressController2D, its stress summed during the interaction
     loop by DiagonalStressCb) against YADE's PeriTriaxController (the same equations and trajectory,
     its own pass over the interactions) in the same scene;
@@ -91,7 +91,7 @@ def build(s: dict, law_kind: str) -> None:
     PeriTriaxController ('plugin-yadecell') or under YADE's InteractionLoop ('plugin-yadeloop'), the plugin
     law with YADE's stock engines in place of the plugin's (InteractionLoop, PeriTriaxController and
     NewtonIntegrator: 'plugin-stock', the scene before the speed work), the plugin scene with the quench's local
-    damping LOCAL_DAMPING ('plugin-damped': NewtonIntegrator2D on YADE's general path) or YADE's linear law under
+    damping LOCAL_DAMPING ('plugin-damped') or YADE's linear law under
     YADE's InteractionLoop ('builtin')."""
     law = ContactLaw(**s["meta"]["law"])
     loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
@@ -279,7 +279,7 @@ def main(argv):
             r["speedup"] = r["a_steps_s"] / r["b_steps_s"]
             res[part][len(t["radius"])] = r
     if "damping" in parts:
-        print(f"the quench's local damping {LOCAL_DAMPING} (YADE's general integrator path) against none ...", flush=True)
+        print(f"the quench's local damping {LOCAL_DAMPING} against none ...", flush=True)
         res["damping"] = alternate(s, "plugin", s, "plugin-damped", a.steps)
         res["damping"]["cost_ratio"] = res["damping"]["a_steps_s"] / res["damping"]["b_steps_s"]
     if "sizes" in parts:
@@ -329,7 +329,7 @@ def markdown(r: dict) -> str:
                   f"| Law2_ScGeom_FrictPhys_CundallStrack, same packing, same loop | {law['b_steps_s']:.0f} steps/s |",
                   f"| cost of the plugin / built-in law (target <= 1.15) | {law['cost_ratio']:.3f} |"]
     if "damping" in r:
-        lines.append(f"| cost of a step with the quench's local damping {LOCAL_DAMPING} / without (NewtonIntegrator2D's general path) | "
+        lines.append(f"| cost of a step with the quench's local damping {LOCAL_DAMPING} / without | "
                      f"{r['damping']['cost_ratio']:.3f} ({r['damping']['b_steps_s']:.0f} against {r['damping']['a_steps_s']:.0f} steps/s) |")
     if "cell" in r:
         lines.append(f"| cell controller: PeriStressController2D / PeriTriaxController, steps per second | {r['cell']['speedup']:.3f} "

@@ -120,7 +120,7 @@ def set_viscosity(zeta_t: float, zeta_r: float, kr_viscous: float = 0.0) -> None
 
 def set_local_damping(d: float) -> None:
     """Cundall's non-viscous damping d of the integrator (NewtonIntegrator.damping; Loading.quench_local_damping).
-    With d > 0 NewtonIntegrator2D takes YADE's general path, which applies it."""
+    NewtonIntegrator2D's planar path applies it as YADE's NewtonIntegrator does (tests/test_newton_2d.py)."""
     for e in O.engines:
         if isinstance(e, NewtonIntegrator):
             e.damping = d
