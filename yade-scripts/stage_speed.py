@@ -11,12 +11,22 @@ alternated.  Both must give the same stage, bit for bit: the same steps and the 
 Recorded per run: steps, wall time and this process's CPU time (the CPU time is the steadier figure on a
 machine shared with other runs).  Nothing of the study is written: the stages' history files, if any, go to a
 scratch folder.  Writes FOLDER/stages.json and stages.md (default results/benchmark).
+
+    yade -n -j1 -x yade-scripts/stage_speed.py TABLE LINE --stages ... --variant NAME=VALUE
+
+compares a numerical setting instead (a parameter of params.Loading, e.g. quench_local_damping=0.7): each stage
+is rerun from the same checkpoint on the plugin's engines with the row's value and with VALUE, alternated.  The
+two are different trajectories: recorded are the steps and times of each, and how far apart their equilibrium
+states are (solid fraction, coordination, largest residual over its tolerance).  Writes
+FOLDER/stages-NAME-VALUE.json and .md.
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
+import re
 import sys
 import tempfile
 import time
@@ -30,21 +40,36 @@ import compression  # noqa: E402
 import measure  # noqa: E402
 import pause  # noqa: E402
 import scene  # noqa: E402
+from params import Loading, ParameterError  # noqa: E402
 from study import ROOT, Study, git_revision, plugin_build, sample_folder, stages, yade_version  # noqa: E402
-from table import row_or_exit  # noqa: E402
+from table import _value, row_or_exit  # noqa: E402
 
 #: the two engine sets; a checkpoint of any revision first gets the plugin's (its cell controller among them)
 ENGINES = {"plugin": scene.upgrade_engines, "yade": lambda: (scene.upgrade_engines(), scene.yade_engines())}
 
 
-def rerun(checkpoint: Path, stage, engines: str) -> dict:
+def rerun(checkpoint: Path, stage, engines: str, tol) -> dict:
+    """Stage `stage` from `checkpoint` on the engine set `engines`; its largest residual over the tolerances `tol`."""
     O.load(str(checkpoint))
     ENGINES[engines]()
     compression.reset_stage_records()
     iter0, wall0, cpu0 = O.iter, time.perf_counter(), time.process_time()
-    stage.action(pause.NONE)
+    residuals = stage.action(pause.NONE)
+    worst = max(residuals.ratios(tol).values()) if residuals is not None else float("nan")
     return dict(steps=O.iter - iter0, wall_s=time.perf_counter() - wall0, cpu_s=time.process_time() - cpu0, phi=measure.solid_fraction(),
-                n=len(measure.disks()))
+                z=measure.coordination()["z"], worst_residual=worst, n=len(measure.disks()))
+
+
+def variant(text: str, loading: Loading) -> Loading:
+    """The row's Loading with one setting changed, from NAME=VALUE; SystemExit naming the problem."""
+    name, sep, value = text.partition("=")
+    fields = {f.name for f in dataclasses.fields(Loading)}
+    if not sep or name not in fields:
+        sys.exit(f"error: --variant {text!r}: expected NAME=VALUE with NAME a parameter of Loading ({', '.join(sorted(fields))})")
+    try:
+        return dataclasses.replace(loading, **{name: _value(value)})
+    except (ParameterError, ValueError, SyntaxError, NameError) as e:
+        sys.exit(f"error: --variant {text!r}: {e}")
 
 
 def arguments(argv):
@@ -53,6 +78,7 @@ def arguments(argv):
     p.add_argument("line", type=int)
     p.add_argument("--stages", required=True, help="comma-separated stage names of the row")
     p.add_argument("--out", default=str(ROOT / "results" / "benchmark"))
+    p.add_argument("--variant", help="NAME=VALUE: compare the row's Loading.NAME with VALUE instead of the two engine sets")
     return p.parse_args(argv)
 
 
@@ -62,34 +88,50 @@ def main(argv):
     sample = Study(row, sample_folder(a.table, row))  # where the sample's checkpoints are
     scratch = Path(tempfile.mkdtemp(prefix="stage-speed-"))
     (scratch / "states").mkdir()  # where a stage that records its contacts' history writes it
-    by_name = {s.name: s for s in stages(row, scratch)}
+    if a.variant:
+        other = row._replace(loading=variant(a.variant, row.loading))
+        runs_of = {"row": stages(row, scratch), "variant": stages(other, scratch)}
+        engines = {"row": "plugin", "variant": "plugin"}
+    else:
+        runs_of = {"plugin": stages(row, scratch), "yade": stages(row, scratch)}
+        engines = {"plugin": "plugin", "yade": "yade"}
+    by_name = {k: {s.name: s for s in v} for k, v in runs_of.items()}
+    first = next(iter(by_name.values()))
     wanted = a.stages.split(",")
     for name in wanted:  # everything checked before any simulation
-        if name not in by_name:
-            sys.exit(f"error: {row.description} has no stage {name} (its stages: {', '.join(by_name)})")
-        parent = by_name[name].parent
+        if name not in first:
+            sys.exit(f"error: {row.description} has no stage {name} (its stages: {', '.join(first)})")
+        parent = first[name].parent
         if parent is None or not sample.checkpoint(parent).is_file():
             sys.exit(f"error: stage {name} needs its parent's checkpoint {sample.checkpoint(parent or '(none)')} on this machine")
     res = dict(table=a.table, line=a.line, sample=row.description, git=git_revision(), plugin=plugin_build(), yade=yade_version(),
-               threads=int(O.numThreads), date=time.strftime("%Y-%m-%d %H:%M"), load_average=os.getloadavg()[0], stages={})
+               threads=int(O.numThreads), date=time.strftime("%Y-%m-%d %H:%M"), load_average=os.getloadavg()[0], variant=a.variant,
+               stages={})
+    tol = compression.tolerances(row.loading)
     for name in wanted:
-        stage = by_name[name]
-        checkpoint = sample.checkpoint(stage.parent)
+        checkpoint = sample.checkpoint(first[name].parent)
         runs = {}
-        for engines in ("plugin", "yade"):
-            print(f"{name}: {engines} engines ...", flush=True)
-            runs[engines] = rerun(checkpoint, stage, engines)
-            print(f"  {runs[engines]}", flush=True)
-        p, y = runs["plugin"], runs["yade"]
-        runs["same_stage"] = p["steps"] == y["steps"] and p["phi"] == y["phi"]
-        runs["wall_ratio"], runs["cpu_ratio"] = y["wall_s"] / p["wall_s"], y["cpu_s"] / p["cpu_s"]
+        for k in by_name:
+            print(f"{name}: {k} ...", flush=True)
+            runs[k] = rerun(checkpoint, by_name[k][name], engines[k], tol)
+            print(f"  {runs[k]}", flush=True)
+        if a.variant:
+            r, v = runs["row"], runs["variant"]
+            runs["steps_ratio"], runs["cpu_ratio"] = r["steps"] / v["steps"], r["cpu_s"] / v["cpu_s"]
+            runs["dphi"], runs["dz"] = v["phi"] - r["phi"], v["z"] - r["z"]
+        else:
+            p, y = runs["plugin"], runs["yade"]
+            runs["same_stage"] = p["steps"] == y["steps"] and p["phi"] == y["phi"]
+            runs["wall_ratio"], runs["cpu_ratio"] = y["wall_s"] / p["wall_s"], y["cpu_s"] / p["cpu_s"]
         res["stages"][name] = runs
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "stages.json").write_text(json.dumps(res, indent=1) + "\n")
-    (out / "stages.md").write_text(markdown(res))
-    print(markdown(res))
-    if not all(r["same_stage"] for r in res["stages"].values()):
+    stem = "stages-" + re.sub(r"[^A-Za-z0-9_.+=-]", "", a.variant.replace("=", "-")) if a.variant else "stages"
+    (out / f"{stem}.json").write_text(json.dumps(res, indent=1) + "\n")
+    text = markdown_variant(res) if a.variant else markdown(res)
+    (out / f"{stem}.md").write_text(text)
+    print(text)
+    if not a.variant and not all(r["same_stage"] for r in res["stages"].values()):
         sys.exit("error: the two engine sets gave different stages (see stages.md)")
 
 
@@ -105,6 +147,25 @@ def markdown(r: dict) -> str:
         p, y = v["plugin"], v["yade"]
         lines.append(f"| {name} | {p['n']} | {p['steps']} | {'yes' if v['same_stage'] else 'NO'} | {p['wall_s']:.0f} / {y['wall_s']:.0f} | "
                      f"{p['cpu_s']:.0f} / {y['cpu_s']:.0f} | {v['wall_ratio']:.2f} | {v['cpu_ratio']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
+def markdown_variant(r: dict) -> str:
+    name, _, value = r["variant"].partition("=")
+    lines = [f"# Stages rerun with the row's {name} and with {name} = {value} ({r['date']}, git {r['git']}, plugin built from "
+             f"{r['plugin']}, YADE {r['yade']}, {r['threads']} thread, load average {r['load_average']:.2f} at the start: other runs "
+             "share the cores)", "",
+             f"Sample {r['sample']} ({r['table']}:{r['line']}). Each stage rerun from its parent's checkpoint on the plugin's engines, "
+             f"once with the row's settings and once with {name} = {value}, one after the other: two trajectories to two "
+             "equilibrium states. dPhi and dz: the variant's minus the row's. Largest residual: over its tolerance (the row's "
+             "tolerances), at the end.", "",
+             "| stage | N | steps, row / variant | steps ratio | CPU time, row / variant [s] | CPU ratio | Phi (row) | dPhi | dz | "
+             "largest residual, row / variant |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for stage, v in r["stages"].items():
+        a, b = v["row"], v["variant"]
+        lines.append(f"| {stage} | {a['n']} | {a['steps']} / {b['steps']} | {v['steps_ratio']:.2f} | {a['cpu_s']:.0f} / {b['cpu_s']:.0f} | "
+                     f"{v['cpu_ratio']:.2f} | {a['phi']:.5f} | {v['dphi']:.1e} | {v['dz']:+.3f} | "
+                     f"{a['worst_residual']:.2f} / {b['worst_residual']:.2f} |")
     return "\n".join(lines) + "\n"
 
 
