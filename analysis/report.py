@@ -564,6 +564,7 @@ def build(results: Path, out: Path) -> Path:
                   *numerics.cell_dynamics(every, {"cohesionless": paper("Phi", "cohesionless noRR P/K_N=1e-5"),
                                                   "type1": paper("Phi", "type 1 noRR P*=0.01")}), "",
                   "## The quench's damping ratio (issue 6)", "", *numerics.quench_zeta(every),
+                  "At N = 1400, real stages rerun with a setting changed:", "", *numerics.stage_variants(results),
                   *one_step]
         parts += ["## Force networks (as Figs. 2-4)", "", *(network_pictures(df, out) if not df.empty else ["missing"]), "",
                   "## Stages of each sample", ""]

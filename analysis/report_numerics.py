@@ -673,6 +673,37 @@ def quench_zeta(df: pd.DataFrame, table: Path = TABLES / "quench-zeta.table") ->
     return lines
 
 
+def stage_variants(results: Path) -> list[str]:
+    """Real stages rerun from their parents' checkpoints with one Loading setting changed (yade-scripts/stage_speed.py
+    --variant NAME=VALUE: results/benchmark/stages-NAME-VALUE.json): per stage, the steps and CPU time with the row's
+    setting and with the variant, their ratios, and how far apart the two equilibrium states are (Phi, z, and each
+    one's largest residual over the row's tolerances at its end); the totals over the stages."""
+    files = sorted(Path(results).glob("benchmark/stages-*.json"))
+    runs = [r for r in (json.loads(f.read_text()) for f in files) if r.get("variant")]
+    if not runs:
+        return ["No stage rerun with a setting changed yet (yade-scripts/stage_speed.py --variant)."]
+    lines = []
+    for r in runs:
+        name, _, value = r["variant"].partition("=")
+        lines += [f"Sample {r['sample']} ({Path(r['table']).name}:{r['line']}): each stage rerun from its parent's checkpoint with the "
+                  f"row's {name} and with {name} = {value}, one after the other (git {r['git']}, plugin {r['plugin']}, YADE {r['yade']}, "
+                  f"{r['threads']} thread, {r['date']}, load average {r['load_average']:.1f}: other runs shared the cores). Two "
+                  "trajectories to two equilibrium states; dPhi, dz: the variant's minus the row's; residual: the largest of the four "
+                  "over its tolerance at the end.", "",
+                  "| stage | N | steps, row / variant | steps ratio | CPU time, row / variant [s] | CPU ratio | Phi (row) | dPhi | dz | "
+                  "residual, row / variant |", "|---|---|---|---|---|---|---|---|---|---|"]
+        for stage, v in r["stages"].items():
+            a, b = v["row"], v["variant"]
+            lines.append(f"| {stage} | {a['n']} | {a['steps']} / {b['steps']} | {a['steps'] / b['steps']:.2f} | {a['cpu_s']:.0f} / "
+                         f"{b['cpu_s']:.0f} | {a['cpu_s'] / b['cpu_s']:.2f} | {a['phi']:.5f} | {b['phi'] - a['phi']:+.1e} | "
+                         f"{b['z'] - a['z']:+.3f} | {a['worst_residual']:.2f} / {b['worst_residual']:.2f} |")
+        total = {k: {q: sum(v[k][q] for v in r["stages"].values()) for q in ("steps", "cpu_s")} for k in ("row", "variant")}
+        a, b = total["row"], total["variant"]
+        lines += [f"| all {len(r['stages'])} | | {a['steps']} / {b['steps']} | {a['steps'] / b['steps']:.2f} | {a['cpu_s']:.0f} / "
+                  f"{b['cpu_s']:.0f} | {a['cpu_s'] / b['cpu_s']:.2f} | | | | |", ""]
+    return lines
+
+
 def trace_of(runs: Path, value: float) -> pd.DataFrame | None:
     """The trace of one run of one_step.py (runs: its runs.csv; value: the setting's value), None if not written."""
     f = runs.parent / f"trace-{value:.10g}.csv"

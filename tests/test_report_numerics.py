@@ -227,3 +227,25 @@ def test_the_quench_table_pairs_the_runs_of_a_sample_and_counts_only_the_stages_
     assert ("| not shared, in all | 20, 0.00 (0.50 of the default's steps on the 2 stages both ran) | "
             "50, 0.01 (1.25 of the default's steps on the 2 stages both ran) | missing | missing | 40, 0.00 |") in text
     assert text.count("not shared, in all") == 2  # one table per sample: seed 8 is another
+
+
+def test_stages_rerun_with_a_setting_changed_show_their_ratios_differences_and_totals(tmp_path):
+    """Two stages of a stage_speed.py --variant run: 300 and 100 steps with the row's setting, 100 and 100 with the
+    variant; the table shows each ratio (3.00, 1.00), the difference of the states and the totals (400 / 200: 2.00).
+    A stage_speed.py file of the engines comparison (no variant) is not shown."""
+    bench = tmp_path / "benchmark"
+    bench.mkdir()
+    run = lambda steps, cpu, phi, z, worst: dict(steps=steps, wall_s=cpu, cpu_s=cpu, phi=phi, z=z, worst_residual=worst, n=1400)  # noqa: E731
+    res = dict(table="yade-scripts/tables/special-n1400.table", line=12, sample="t2RR-p0.002", git="abc", plugin="abc", yade="2025.2.0",
+               threads=1, date="2026-12-17 04:20", load_average=2.1, variant="quench_local_damping=0.7",
+               stages={"01-load-p0.002667": dict(row=run(300, 30.0, 0.45, 2.72, 0.9), variant=run(100, 12.0, 0.4501, 2.73, 0.5)),
+                       "40-unload-p0.6325": dict(row=run(100, 10.0, 0.7764, 3.25, 0.4), variant=run(100, 11.0, 0.7764, 3.25, 0.6))})
+    (bench / "stages-quench_local_damping-0.7.json").write_text(json.dumps(res))
+    (bench / "stages-old.json").write_text(json.dumps(dict(res, variant=None)))
+    text = "\n".join(numerics.stage_variants(tmp_path))
+    assert "with the row's quench_local_damping and with quench_local_damping = 0.7" in text
+    assert "| 01-load-p0.002667 | 1400 | 300 / 100 | 3.00 | 30 / 12 | 2.50 | 0.45000 | +1.0e-04 | +0.010 | 0.90 / 0.50 |" in text
+    assert "| 40-unload-p0.6325 | 1400 | 100 / 100 | 1.00 | 10 / 11 | 0.91 |" in text
+    assert "| all 2 | | 400 / 200 | 2.00 | 40 / 23 | 1.74 |" in text
+    assert text.count("Sample t2RR-p0.002") == 1
+    assert numerics.stage_variants(tmp_path / "none") == ["No stage rerun with a setting changed yet (yade-scripts/stage_speed.py --variant)."]

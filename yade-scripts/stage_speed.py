@@ -17,8 +17,8 @@ scratch folder.  Writes FOLDER/stages.json and stages.md (default results/benchm
 compares a numerical setting instead (a parameter of params.Loading, e.g. quench_local_damping=0.7): each stage
 is rerun from the same checkpoint on the plugin's engines with the row's value and with VALUE, alternated.  The
 two are different trajectories: recorded are the steps and times of each, and how far apart their equilibrium
-states are (solid fraction, coordination, largest residual over its tolerance).  Writes
-FOLDER/stages-NAME-VALUE.json and .md.
+states are (solid fraction, coordination, largest residual over the row's tolerances).  Writes
+FOLDER/stages-NAME-VALUE.json, which the report shows (section "The quench's damping ratio").
 """
 from __future__ import annotations
 
@@ -115,23 +115,22 @@ def main(argv):
             print(f"{name}: {k} ...", flush=True)
             runs[k] = rerun(checkpoint, by_name[k][name], engines[k], tol)
             print(f"  {runs[k]}", flush=True)
-        if a.variant:
-            r, v = runs["row"], runs["variant"]
-            runs["steps_ratio"], runs["cpu_ratio"] = r["steps"] / v["steps"], r["cpu_s"] / v["cpu_s"]
-            runs["dphi"], runs["dz"] = v["phi"] - r["phi"], v["z"] - r["z"]
-        else:
+        if not a.variant:
             p, y = runs["plugin"], runs["yade"]
             runs["same_stage"] = p["steps"] == y["steps"] and p["phi"] == y["phi"]
             runs["wall_ratio"], runs["cpu_ratio"] = y["wall_s"] / p["wall_s"], y["cpu_s"] / p["cpu_s"]
         res["stages"][name] = runs
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    stem = "stages-" + re.sub(r"[^A-Za-z0-9_.+=-]", "", a.variant.replace("=", "-")) if a.variant else "stages"
-    (out / f"{stem}.json").write_text(json.dumps(res, indent=1) + "\n")
-    text = markdown_variant(res) if a.variant else markdown(res)
-    (out / f"{stem}.md").write_text(text)
-    print(text)
-    if not a.variant and not all(r["same_stage"] for r in res["stages"].values()):
+    if a.variant:  # the report's section "The quench's damping ratio" shows it (analysis/report_numerics.stage_variants)
+        path = out / ("stages-" + re.sub(r"[^A-Za-z0-9_.+-]", "", a.variant.replace("=", "-")) + ".json")
+        path.write_text(json.dumps(res, indent=1) + "\n")
+        print(f"written {path}")
+        return
+    (out / "stages.json").write_text(json.dumps(res, indent=1) + "\n")
+    (out / "stages.md").write_text(markdown(res))
+    print(markdown(res))
+    if not all(r["same_stage"] for r in res["stages"].values()):
         sys.exit("error: the two engine sets gave different stages (see stages.md)")
 
 
@@ -147,25 +146,6 @@ def markdown(r: dict) -> str:
         p, y = v["plugin"], v["yade"]
         lines.append(f"| {name} | {p['n']} | {p['steps']} | {'yes' if v['same_stage'] else 'NO'} | {p['wall_s']:.0f} / {y['wall_s']:.0f} | "
                      f"{p['cpu_s']:.0f} / {y['cpu_s']:.0f} | {v['wall_ratio']:.2f} | {v['cpu_ratio']:.2f} |")
-    return "\n".join(lines) + "\n"
-
-
-def markdown_variant(r: dict) -> str:
-    name, _, value = r["variant"].partition("=")
-    lines = [f"# Stages rerun with the row's {name} and with {name} = {value} ({r['date']}, git {r['git']}, plugin built from "
-             f"{r['plugin']}, YADE {r['yade']}, {r['threads']} thread, load average {r['load_average']:.2f} at the start: other runs "
-             "share the cores)", "",
-             f"Sample {r['sample']} ({r['table']}:{r['line']}). Each stage rerun from its parent's checkpoint on the plugin's engines, "
-             f"once with the row's settings and once with {name} = {value}, one after the other: two trajectories to two "
-             "equilibrium states. dPhi and dz: the variant's minus the row's. Largest residual: over its tolerance (the row's "
-             "tolerances), at the end.", "",
-             "| stage | N | steps, row / variant | steps ratio | CPU time, row / variant [s] | CPU ratio | Phi (row) | dPhi | dz | "
-             "largest residual, row / variant |", "|---|---|---|---|---|---|---|---|---|---|"]
-    for stage, v in r["stages"].items():
-        a, b = v["row"], v["variant"]
-        lines.append(f"| {stage} | {a['n']} | {a['steps']} / {b['steps']} | {v['steps_ratio']:.2f} | {a['cpu_s']:.0f} / {b['cpu_s']:.0f} | "
-                     f"{v['cpu_ratio']:.2f} | {a['phi']:.5f} | {v['dphi']:.1e} | {v['dz']:+.3f} | "
-                     f"{a['worst_residual']:.2f} / {b['worst_residual']:.2f} |")
     return "\n".join(lines) + "\n"
 
 
