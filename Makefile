@@ -17,6 +17,10 @@
 #   make bench-stages  four stages of the N = 1400 sample t2RR-s1 rerun from their parents' checkpoints
 #                    (on this machine only) with the plugin's engines and with YADE's loop and integrator:
 #                    the same stages bit for bit, and their wall and CPU times (results/benchmark/stages.md)
+#   make bench-quench  six stages of the N = 1400 sample t2RR-p0.002 rerun from their parents' checkpoints
+#                    (this machine only) with the default quench and with quench_local_damping = 0.7: steps,
+#                    CPU time and how far apart the two states are (results/benchmark/stages-quench_local_damping-0.7.json,
+#                    shown by the report's section "The quench's damping ratio")
 #   make bench-builds OTHER=PREFIX  this build against the one installed under PREFIX (e.g. a clone of the
 #                    revision before a plugin change), alternately on two checkpoints of t2RR-s1 (this
 #                    machine only): steps/s and whether they give the same bits (results/benchmark/builds.md)
@@ -49,7 +53,7 @@ STATES       := $(wildcard results/*/*/states/*.npz)
 ONE_STEPS    := $(wildcard results/one-step/*/*.csv)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report bench bench-stages bench-builds bench-moduli one-step clean-build
+.PHONY: deps yade which-yade run test study report bench bench-stages bench-quench bench-builds bench-moduli one-step clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -79,6 +83,12 @@ bench: $(YADE)
 bench-stages: $(YADE)
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/stage_speed.py yade-scripts/tables/series-n1400.table 6 \
 	    --stages 11-load-p0.2371,16-load-p1,22-load-p5.623,40-unload-p0.1778
+
+# stages of t2RR-p0.002 (line 12 of the table): elastic and collapsing loading steps from P* = 0.0027 to 1.1, an unloading step
+bench-quench: $(YADE)
+	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/stage_speed.py yade-scripts/tables/special-n1400.table 12 \
+	    --stages 01-load-p0.002667,04-load-p0.006325,11-load-p0.04743,12-load-p0.06325,22-load-p1.125,40-unload-p0.6325 \
+	    --variant quench_local_damping=0.7
 
 # this build against another install (OTHER=its prefix, e.g. a clone of the revision before a plugin change) on
 # checkpoints of t2RR-s1: results/benchmark/builds.md
