@@ -40,7 +40,7 @@ import report_geometry as geometry  # noqa: E402
 import report_numerics as numerics  # noqa: E402
 import report_structure as structure  # noqa: E402
 import state as state_file  # noqa: E402
-from samples import expected_stages, in_file_name, load_samples  # noqa: E402
+from samples import expected_stages, in_file_name, load_samples, superseded  # noqa: E402
 
 KIND_LABEL = {"type1": "type 1", "type2": "type 2", "cohesionless": "cohesionless"}
 
@@ -176,8 +176,10 @@ def in_progress(results: Path) -> list[str]:
     lines = []
     for f in sorted(Path(results).glob("*/*/progress.json")):
         r = json.loads(f.read_text())
+        why = superseded(f.parent)
         lines.append(f"- {f.parent.parent.name} / {f.parent.name}: stage {r['stage']} ({r['loop']}), {r['steps'] / 1e6:.2f} M steps, "
-                     f"{r['sim_time']:.0f} T0, {r['wall_time_s'] / 3600:.2f} h so far, Phi = {r['phi']:.4f} (last pause {r['date']}, git {r['git']})")
+                     f"{r['sim_time']:.0f} T0, {r['wall_time_s'] / 3600:.2f} h so far, Phi = {r['phi']:.4f} (last pause {r['date']}, git {r['git']})"
+                     + (f"; superseded, {why}" if why else ""))
     return lines or ["- none"]
 
 

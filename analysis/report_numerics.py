@@ -23,7 +23,7 @@ import pandas as pd  # noqa: E402
 import consolidation  # noqa: E402
 import jumps  # noqa: E402
 import plotting  # noqa: E402
-from samples import case_of, expected_stages, parameters, planned_stages  # noqa: E402
+from samples import case_of, expected_stages, parameters, planned_stages, superseded  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "yade-scripts"))
@@ -292,7 +292,8 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
     reference's step of one disk times N, over the sample's own speed against the references' (step_speed, on the
     stages both have done: a reference run on an older build or a busier machine counts at the sample's pace; 1 if
     none).  With the references' time step this is their stage's steps times (N / N_ref)^STEPS_EXPONENT and wall
-    time times (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole."""
+    time times (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole.  A sample another replaces
+    (samples.superseded) is listed apart, with no work left counted."""
     groups = dict(tuple(df.groupby("folder"))) if len(df) else {}
     planned = {str(p.parent): planned_stages(p.parent) for p in sorted(Path(results).glob("*/*/stages.json"))}  # each read once
     finished = [g for folder, g in groups.items() if folder in planned and len(g) >= len(planned[folder])
@@ -300,12 +301,15 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
     keys = {id(f): [stage_key(st) for st in f.stage] for f in finished}  # each reference stage's key, once
     lines = ["| study | sample | N | stages left | estimated from | its speed / the references' (stages) | steps left [M] | "
              "wall time left, one core [h] | stages with no reference |", "|---|---|---|---|---|---|---|---|---|"]
-    total = 0.0
+    total, replaced = 0.0, []
     for folder, names in planned.items():
         folder, g = Path(folder), groups.get(folder)
         done = set() if g is None else set(g.stage)
         left = [name for name in names if name not in done]
         if not left:
+            continue
+        if (why := superseded(folder)) is not None:
+            replaced.append(f"- {folder.parent.name} / {folder.name} ({len(left)} of {len(names)} stages left): superseded, {why}")
             continue
         case = case_of(parameters(folder))
         n, pools = case["n"], reference_samples(case, finished)
@@ -340,10 +344,11 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
         lines.append(f"| {folder.parent.name} | {folder.name} | {n} | {len(left)} of {len(names)} | {refs_of} | {pace} | {steps / 1e6:.1f} | "
                      f"{wall / 3600:.1f} | {unknown} |")
         total += wall
+    apart = ["", "Not counted (another sample replaces them; their folders' superseded.txt):", "", *replaced] if replaced else []
     if len(lines) == 2:
-        return ["- none: every sample started has finished its program"]
+        return ["- none: every sample started has finished its program", *apart]
     return lines + ["", f"In all about {total / 3600:.0f} hours of one core (stages with no reference not counted); the study runs two "
-                        "samples at a time, one per core."]
+                        "samples at a time, one per core.", *apart]
 
 
 def strain_jumps(df: pd.DataFrame, eq11: dict, out: Path | None = None, p_top: float = 1.334) -> list[str]:

@@ -34,6 +34,16 @@ def parameters(folder) -> dict:
     return json.loads((Path(folder) / "parameters.json").read_text())
 
 
+#: a sample folder's note that another sample replaces it (its reason, one line): the report counts no work left for it
+SUPERSEDED = "superseded.txt"
+
+
+def superseded(folder) -> str | None:
+    """Why another sample replaces this one (the folder's superseded.txt), None if nothing does."""
+    f = Path(folder) / SUPERSEDED
+    return f.read_text().strip() if f.is_file() else None
+
+
 def law_of(folder) -> dict:
     """The contact law's parameters of a sample (params.ContactLaw's fields)."""
     return parameters(folder)["law"]
