@@ -123,6 +123,19 @@ def test_a_failed_stage_is_listed_with_its_message(tmp_path):
     assert "stopped at 00-load-p0.01" in text  # the extreme cases' table says what happened
 
 
+def test_a_superseded_sample_stays_out_of_the_comparison_with_the_paper(tmp_path):
+    """Two type 1 samples at P* = 0.01, Phi 0.785 and 0.6, the second replaced by the first (its superseded.txt): Table
+    II counts one sample, at 0.785; the provenance still lists the second, marked."""
+    a = lattice_state(n_side=4)
+    for name, phi, seed in (("new", 0.785, 1), ("old", 0.6, 2)):
+        write_sample(tmp_path / "series" / name, ContactLaw(), Preparation(kind="type1", seed=seed), [summary_row("00-load-p0.01", 0.01, phi)],
+                     {"00-load-p0.01": a})
+    (tmp_path / "series" / "old" / "superseded.txt").write_text("by new\n")
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    assert "| type 1 (P* = 0.01) | no | 1400 | 1 | 0.785 (one sample) |" in text
+    assert "| series | old (superseded: see Work left) |" in text and "| series | new |" in text
+
+
 def test_a_stage_started_from_a_rebuilt_state_file_says_so(tmp_path):
     a = lattice_state(n_side=4)
     rows = [summary_row("00-load-p0.01", 0.01, 0.785), dict(summary_row("01-load-p0.01334", 0.01334, 0.786), parent="00-load-p0.01", start="state file"),
