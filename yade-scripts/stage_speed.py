@@ -42,7 +42,7 @@ import pause  # noqa: E402
 import scene  # noqa: E402
 from params import Loading, ParameterError  # noqa: E402
 from study import ROOT, Study, git_revision, plugin_build, sample_folder, stages, yade_version  # noqa: E402
-from table import _value, row_or_exit  # noqa: E402
+from table import cell_value, row_or_exit  # noqa: E402
 
 #: the two engine sets; a checkpoint of any revision first gets the plugin's (its cell controller among them)
 ENGINES = {"plugin": scene.upgrade_engines, "yade": lambda: (scene.upgrade_engines(), scene.yade_engines())}
@@ -67,7 +67,7 @@ def variant(text: str, loading: Loading) -> Loading:
     if not sep or name not in fields:
         sys.exit(f"error: --variant {text!r}: expected NAME=VALUE with NAME a parameter of Loading ({', '.join(sorted(fields))})")
     try:
-        return dataclasses.replace(loading, **{name: _value(value)})
+        return dataclasses.replace(loading, **{name: cell_value(value)})
     except (ParameterError, ValueError, SyntaxError, NameError) as e:
         sys.exit(f"error: --variant {text!r}: {e}")
 
@@ -88,15 +88,11 @@ def main(argv):
     sample = Study(row, sample_folder(a.table, row))  # where the sample's checkpoints are
     scratch = Path(tempfile.mkdtemp(prefix="stage-speed-"))
     (scratch / "states").mkdir()  # where a stage that records its contacts' history writes it
-    if a.variant:
-        other = row._replace(loading=variant(a.variant, row.loading))
-        runs_of = {"row": stages(row, scratch), "variant": stages(other, scratch)}
-        engines = {"row": "plugin", "variant": "plugin"}
-    else:
-        runs_of = {"plugin": stages(row, scratch), "yade": stages(row, scratch)}
-        engines = {"plugin": "plugin", "yade": "yade"}
-    by_name = {k: {s.name: s for s in v} for k, v in runs_of.items()}
-    first = next(iter(by_name.values()))
+    # each run: its engine set and the stages of its row
+    runs_of = ({"row": ("plugin", row), "variant": ("plugin", row._replace(loading=variant(a.variant, row.loading)))} if a.variant
+               else {"plugin": ("plugin", row), "yade": ("yade", row)})
+    by_name = {k: (engines, {s.name: s for s in stages(r, scratch)}) for k, (engines, r) in runs_of.items()}
+    first = next(iter(by_name.values()))[1]
     wanted = a.stages.split(",")
     for name in wanted:  # everything checked before any simulation
         if name not in first:
@@ -111,9 +107,9 @@ def main(argv):
     for name in wanted:
         checkpoint = sample.checkpoint(first[name].parent)
         runs = {}
-        for k in by_name:
+        for k, (engines, of_row) in by_name.items():
             print(f"{name}: {k} ...", flush=True)
-            runs[k] = rerun(checkpoint, by_name[k][name], engines[k], tol)
+            runs[k] = rerun(checkpoint, of_row[name], engines, tol)
             print(f"  {runs[k]}", flush=True)
         if not a.variant:
             p, y = runs["plugin"], runs["yade"]

@@ -33,7 +33,8 @@ class Row(NamedTuple):
     description: str
 
 
-def _value(text: str):
+def cell_value(text: str):
+    """The value a table cell's text stands for (a Python literal, or an expression in math's names)."""
     try:
         return ast.literal_eval(text)
     except (ValueError, SyntaxError):
@@ -70,7 +71,7 @@ def parse_row(cells: dict, where: str = "row") -> Row:
         if column not in KNOWN:
             raise TableError(f"{where}, column {column!r}: unknown parameter; known: {', '.join(sorted(KNOWN))}")
         try:
-            values[KNOWN[column]][column] = _value(text)
+            values[KNOWN[column]][column] = cell_value(text)
         except Exception as e:
             raise TableError(f"{where}, column {column!r}: cannot read value {text!r} ({e})") from None
     built = []
