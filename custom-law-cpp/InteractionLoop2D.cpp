@@ -17,14 +17,19 @@ using math::min;
 YADE_PLUGIN((InteractionLoop2D));
 
 bool InteractionLoop2D::sphereGeometry(
-        Interaction& I, Real detectionFactor, const Disk& d1, const Disk& d2, const Vector3r& shift2, const Cell* cell, Real dt)
+        Interaction& I, Real detectionFactor, const Disk& d1, const Disk& d2, const Vector3r& shift2, const Cell* cell, Real dt, Real* reach)
 {
 	// Ig2_Sphere_Sphere_ScGeom::go
 	const Real r1 = d1.radius, r2 = d2.radius;
 	Vector3r   normal = (d2.pos + shift2) - d1.pos;
 	if (!I.isReal()) {
-		Real penetrationDepthSq = pow(detectionFactor * (r1 + r2), 2) - normal.squaredNorm();
-		if (penetrationDepthSq < 0) return false;
+		const Real range              = detectionFactor * (r1 + r2);
+		Real       penetrationDepthSq = pow(range, 2) - normal.squaredNorm();
+		if (penetrationDepthSq < 0) {
+			// a distance 1e-9 of the range beyond it is out of range whatever the rounding of the test above
+			if (reach) *reach = normal.norm() - (1 + 1e-9) * range;
+			return false;
+		}
 	}
 	if (!I.geom) I.geom = shared_ptr<ScGeom>(new ScGeom());
 	ScGeom& g    = static_cast<ScGeom&>(*I.geom);
@@ -113,12 +118,14 @@ void InteractionLoop2D::addTableSums()
 	}
 }
 
-void InteractionLoop2D::copyDisks()
+bool InteractionLoop2D::copyDisks(bool track)
 {
 	const auto& bodies = *scene->bodies;
 	const long  n      = bodies.size();
+	bool        same   = track && long(disks.size()) == n;
 	disks.resize(n);
 	const int sphereIndex = Sphere::getClassIndexStatic();
+	Real      maxMoveSq   = 0;
 	for (long id = 0; id < n; id++) {
 		if (id + prefetchFar < n) __builtin_prefetch(bodies[id + prefetchFar].get());
 		if (id + prefetchNear < n)
@@ -128,21 +135,49 @@ void InteractionLoop2D::copyDisks()
 			}
 		const shared_ptr<Body>& b = bodies[id];
 		Disk&                   d = disks[id];
-		d.exists                  = bool(b);
-		if (!d.exists) continue;
-		d.clump  = b->isClump();
-		d.shaped = bool(b->shape);
-		d.sphere = d.shaped && b->shape->getClassIndex() == sphereIndex;
-		d.radius = d.sphere ? static_cast<const Sphere&>(*b->shape).radius : 0;
+		if (!b) {
+			same     = same && !d.exists;
+			d.exists = false;
+			continue;
+		}
+		const bool clump  = b->isClump();
+		const bool shaped = bool(b->shape);
+		const bool sphere = shaped && b->shape->getClassIndex() == sphereIndex;
+		const Real radius = sphere ? static_cast<const Sphere&>(*b->shape).radius : 0;
+		same              = same && d.exists && d.clump == clump && d.shaped == shaped && d.sphere == sphere && d.radius == radius;
+		if (same) maxMoveSq = math::max(maxMoveSq, (b->state->pos - d.pos).squaredNorm());
+		d.exists = true;
+		d.clump  = clump;
+		d.shaped = shaped;
+		d.sphere = sphere;
+		d.radius = radius;
 		d.pos    = b->state->pos;
 		d.vel    = b->state->vel;
 		d.angVel = b->state->angVel;
 		d.force  = Vector3r::Zero();
 		d.torque = 0;
 	}
+	if (same) moved += 2 * sqrt(maxMoveSq);
+	return same;
 }
 
-void InteractionLoop2D::visit(const shared_ptr<Interaction>& I, const Functors& f, const Matrix3r& cellHsize)
+void InteractionLoop2D::trackFarPairs(bool sameDisks, Real detectionFactor, long size)
+{
+	bool same = sameDisks && detectionFactor == lastDetection && scene->isPeriodic == lastPeriodic && size == lastInteractions;
+	if (scene->isPeriodic) {
+		const Matrix3r& h = scene->cell->hSize;
+		if (same) strained += (h - lastHSize).norm();
+		lastHSize = h;
+	}
+	lastDetection    = detectionFactor;
+	lastPeriodic     = scene->isPeriodic;
+	lastInteractions = size;
+	if (same) return;
+	farPairs.assign(size, FarPair());
+	moved = strained = 0;
+}
+
+void InteractionLoop2D::visit(long i, const shared_ptr<Interaction>& I, const Functors& f, const Matrix3r& cellHsize)
 {
 	// InteractionLoop::action's loop body with a collider that keeps unseen interactions, unsorted, and the functors f;
 	// bodies are fetched only where a functor other than f's needs them, or to dispatch
@@ -171,9 +206,12 @@ void InteractionLoop2D::visit(const shared_ptr<Interaction>& I, const Functors& 
 	const bool     wasReal = I->isReal();
 	const Vector3r shift2  = scene->isPeriodic ? Vector3r(cellHsize * I->cellDist.cast<Real>()) : Vector3r::Zero();
 	bool           geomCreated;
-	if (I->functorCache.geom.get() == f.geom && d1.sphere && d2.sphere)
-		geomCreated = sphereGeometry(*I, f.geom->interactionDetectionFactor, d1, d2, shift2, scene->isPeriodic ? scene->cell.get() : nullptr, scene->dt);
-	else {
+	if (I->functorCache.geom.get() == f.geom && d1.sphere && d2.sphere) {
+		Real reach  = 0;
+		geomCreated = sphereGeometry(
+		        *I, f.geom->interactionDetectionFactor, d1, d2, shift2, scene->isPeriodic ? scene->cell.get() : nullptr, scene->dt, &reach);
+		if (!geomCreated && reach > 0) farPairs[i] = FarPair { I.get(), reach, moved, strained, I->cellDist.cast<Real>().norm() };
+	} else {
 		Body &b1 = body(I->getId1()), &b2 = body(I->getId2());
 		geomCreated = I->functorCache.geom->go(b1.shape, b2.shape, *b1.state, *b2.state, shift2, /*force*/ false, I);
 	}
@@ -221,6 +259,7 @@ void InteractionLoop2D::action()
 {
 	Functors f;
 	if (!planarStep(f)) {
+		tracked = false; // this step's motion goes unmeasured
 		InteractionLoop::action();
 		return;
 	}
@@ -231,16 +270,25 @@ void InteractionLoop2D::action()
 	physDispatcher->updateScenePtr();
 	lawDispatcher->updateScenePtr();
 	onePassSteps++;
-	copyDisks();
+	const long size = scene->interactions->size();
+	trackFarPairs(copyDisks(tracked), f.geom->interactionDetectionFactor, size);
+	tracked                  = true;
 	const Matrix3r cellHsize = scene->isPeriodic ? scene->cell->hSize : Matrix3r::Zero();
-	const long     size      = scene->interactions->size();
+	const auto&    container = *scene->interactions;
+	long           skips     = 0;
 #ifdef YADE_OPENMP
-#pragma omp parallel for schedule(guided) num_threads(ompThreads > 0 ? min(ompThreads, omp_get_max_threads()) : omp_get_max_threads())
+#pragma omp parallel for schedule(guided) reduction(+ : skips) num_threads(ompThreads > 0 ? min(ompThreads, omp_get_max_threads()) : omp_get_max_threads())
 #endif
 	for (long i = 0; i < size; i++) {
+		const shared_ptr<Interaction>& I = container[i];
+		if (skipFarPairs && farAway(i, I.get())) {
+			skips++;
+			continue;
+		}
 		prefetch(i, size);
-		visit((*scene->interactions)[i], f, cellHsize);
+		visit(i, I, f, cellHsize);
 	}
+	farSkips += skips;
 	if (f.sumInTable) addTableSums();
 }
 
@@ -249,9 +297,11 @@ void InteractionLoop2D::prefetch(long i, long size) const
 	// the interactions are read in order, but each lives in its own allocations (Interaction, ScGeom, IPhys) and
 	// refers to two rows of the table: ask for the Interaction some visits ahead, and for what it refers to once it
 	// has had time to arrive. Changes no result.
+	// Far pairs that will be skipped are not asked for.
 	const auto& container = *scene->interactions;
-	if (i + prefetchFar < size) __builtin_prefetch(container[i + prefetchFar].get());
-	if (i + prefetchNear < size) {
+	auto        visited   = [&](long j) { return j < size && !(skipFarPairs && farAway(j, container[j].get())); };
+	if (visited(i + prefetchFar)) __builtin_prefetch(container[i + prefetchFar].get());
+	if (visited(i + prefetchNear)) {
 		const Interaction& J = *container[i + prefetchNear];
 		__builtin_prefetch(J.geom.get());
 		__builtin_prefetch(J.phys.get());

@@ -14,6 +14,8 @@ three times (medians):
     against YADE's stock InteractionLoop, PeriTriaxController and NewtonIntegrator, at N and 4 N;
   - the plugin's one-pass interaction loop (InteractionLoop2D) against YADE's InteractionLoop, the other
     engines the plugin's, at N and 4 N;
+  - the one-pass loop skipping the far pairs (InteractionLoop2D.skipFarPairs, the default) against the same loop
+    visiting every interaction, at N and 4 N;
   - the plugin scene with the quench's local damping (Loading.quench_local_damping, on NewtonIntegrator2D's
     planar path) against none;
   - the plugin's cell controller (PeriStressController2D, its stress summed during the interaction
@@ -91,13 +93,14 @@ def build(s: dict, law_kind: str) -> None:
     PeriTriaxController ('plugin-yadecell') or under YADE's InteractionLoop ('plugin-yadeloop'), the plugin
     law with YADE's stock engines in place of the plugin's (InteractionLoop, PeriTriaxController and
     NewtonIntegrator: 'plugin-stock', the scene before the speed work), the plugin scene with the quench's local
-    damping LOCAL_DAMPING ('plugin-damped') or YADE's linear law under
+    damping LOCAL_DAMPING ('plugin-damped'), the plugin scene with a loop that visits every interaction
+    ('plugin-allpairs': InteractionLoop2D.skipFarPairs off) or YADE's linear law under
     YADE's InteractionLoop ('builtin')."""
     law = ContactLaw(**s["meta"]["law"])
     loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
     O.reset()
     scene.periodic_cell(*s["cell"])
-    if law_kind in ("plugin", "plugin-yadecell", "plugin-yadeloop", "plugin-stock", "plugin-damped"):
+    if law_kind in ("plugin", "plugin-yadecell", "plugin-yadeloop", "plugin-stock", "plugin-damped", "plugin-allpairs"):
         mat = scene.material(law)
         O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
     else:
@@ -122,6 +125,8 @@ def build(s: dict, law_kind: str) -> None:
         O.engines = [scene.loop_like(e, InteractionLoop) if isinstance(e, InteractionLoop2D) else e for e in O.engines]
     if law_kind == "plugin-damped":
         compression.set_local_damping(LOCAL_DAMPING)
+    if law_kind == "plugin-allpairs":
+        next(e for e in O.engines if isinstance(e, InteractionLoop2D)).skipFarPairs = False
     compression.advance(50)  # contacts detected, collider warmed up
 
 
@@ -232,7 +237,7 @@ run {steps}
 
 
 #: the parts of the benchmark, in the order they run
-PARTS = ("law", "cell", "loop", "stock", "damping", "sizes", "threads", "engines", "check", "lammps")
+PARTS = ("law", "cell", "loop", "far", "stock", "damping", "sizes", "threads", "engines", "check", "lammps")
 
 #: the local damping of the "damping" part (Loading.quench_local_damping, as the quench-zeta table's ld0.7 rows)
 LOCAL_DAMPING = 0.7
@@ -268,6 +273,7 @@ def main(argv):
         res["cell"] = alternate(s, "plugin", s, "plugin-yadecell", a.steps)
         res["cell"]["speedup"] = res["cell"]["a_steps_s"] / res["cell"]["b_steps_s"]
     for part, other, what in (("loop", "plugin-yadeloop", "InteractionLoop2D against InteractionLoop"),
+                              ("far", "plugin-allpairs", "InteractionLoop2D skipping the far pairs against visiting every interaction"),
                               ("stock", "plugin-stock", "plugin engines against YADE's stock ones (InteractionLoop, PeriTriaxController, NewtonIntegrator)")):
         if part not in parts:
             continue
@@ -336,6 +342,9 @@ def markdown(r: dict) -> str:
                      f"({r['cell']['a_steps_s']:.0f} against {r['cell']['b_steps_s']:.0f}) |")
     for n, v in r.get("loop", {}).items():
         lines.append(f"| N = {n}: InteractionLoop2D / YADE's InteractionLoop (the other engines the plugin's), steps per second | "
+                     f"{v['speedup']:.3f} ({v['a_steps_s']:.0f} against {v['b_steps_s']:.0f}) |")
+    for n, v in r.get("far", {}).items():
+        lines.append(f"| N = {n}: InteractionLoop2D skipping the far pairs / visiting every interaction (skipFarPairs), steps per second | "
                      f"{v['speedup']:.3f} ({v['a_steps_s']:.0f} against {v['b_steps_s']:.0f}) |")
     for n, v in r.get("stock", {}).items():
         lines.append(f"| N = {n}: the plugin's engines (InteractionLoop2D, DiagonalStressCb, PeriStressController2D, NewtonIntegrator2D) / "
