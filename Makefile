@@ -9,7 +9,7 @@
 #                    every row of a parameter table with yade-batch (one thread per job,
 #                    as many jobs as cores), into results/<table name>/<description>/;
 #                    the table is checked first, and rerunning resumes each row
-#   make report      results/report/report.md (+ PNGs) from whatever runs results/ holds
+#   make report      results/report/report.md (+ PNGs, + report-stages.md, each sample's stages) from whatever runs results/ holds
 #   make bench       speed figures (results/benchmark/benchmark.md): plugin against YADE's linear
 #                    law, the plugin's engines against YADE's stock ones, N = 1400 / 5600 / 11200,
 #                    threads, side-by-side runs, LAMMPS if installed

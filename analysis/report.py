@@ -1,4 +1,5 @@
-"""The study's report: results/report/report.md with its figures, from whatever runs exist.
+"""The study's report: results/report/report.md with its figures, and its appendix of every sample's stages
+(results/report/report-stages.md), from whatever runs exist.
 
     /usr/bin/python3 analysis/report.py [RESULTS] [OUT]     (make report)
 
@@ -88,6 +89,9 @@ NUMERICS_STUDIES = ("extremes", "error-vs-time", "quench-zeta", "cell-dynamics")
 
 #: the paper's sample size (Table II, the consolidation series)
 PAPER_N = 1400
+
+#: the report's appendix, beside report.md: each sample's stage table and the microstructure of its states
+STAGES_FILE = "report-stages.md"
 
 
 def sizes(df: pd.DataFrame) -> list[int]:
@@ -573,10 +577,15 @@ def build(results: Path, out: Path) -> Path:
                   "At N = 1400, real stages rerun with a setting changed:", "", *numerics.stage_variants(results),
                   *one_step]
         parts += ["## Force networks (as Figs. 2-4)", "", *(network_pictures(df, out) if not df.empty else ["missing"]), "",
-                  "## Stages of each sample", ""]
-        for (study, sample), g in every.groupby(["study", "sample"], sort=True):
-            parts += [f"### {study} / {sample}", "", stage_table(g), "", "Microstructure of the same states:", "",
-                      *structure.microstructure_table(g), ""]
+                  "## Stages of each sample", "",
+                  f"Each sample's stages (pressure, Phi, z, residuals, steps, times, provenance) and the microstructure of its states, "
+                  f"one section per sample: [{STAGES_FILE}]({STAGES_FILE}).", ""]
+    stages = ["# Cohesive powders under isotropic loads: the stages of each sample", "",
+              "Appendix of [report.md](report.md), generated with it by `make report`.", ""]
+    for (study, sample), g in (every.groupby(["study", "sample"], sort=True) if len(every) else ()):
+        stages += [f"## {study} / {sample}", "", stage_table(g), "", "Microstructure of the same states:", "",
+                   *structure.microstructure_table(g), ""]
+    (out / STAGES_FILE).write_text("\n".join(stages) + "\n")
     path = out / "report.md"
     text = "\n".join(parts) + "\n"
     path.write_text(text)

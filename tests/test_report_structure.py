@@ -45,7 +45,8 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
     assert "| difference (this - paper) | | -1.2 |" in text  # 2.0 % against the paper's 3.2 %
     assert (out / "displacement_t2RR.png").is_file() and (out / "contact_history.png").is_file()
     assert "rms non-affine 0.0000 a; contacts maintained 94.4 %" in text  # a homogeneous compression is all affine
-    assert "| 04-load-p0.03162 | 4.000 | 0.000 | 0.000 | 0.000 | 4.000 | 0.000 | 1.000 |" in text  # square lattice, equal forces: Z2 = 1
+    stages = (out / report.STAGES_FILE).read_text()  # the appendix: each sample's stages and microstructure
+    assert "| 04-load-p0.03162 | 4.000 | 0.000 | 0.000 | 0.000 | 4.000 | 0.000 | 1.000 |" in stages  # square lattice, equal forces: Z2 = 1
     # the square lattice's moduli (normal and tangential springs along the axes): B = G = K_N / 2
     assert "| t2RR | 04-load-p0.03162 | P* = 0.03162 | 0.0001 | 5.000e-01 | 5.000e-01 |" in text
     assert (out / "moduli.png").is_file() and (out / "eq7_elastic_prediction.png").is_file() and (out / "force_pdf_scaled.png").is_file()
@@ -146,7 +147,8 @@ def test_a_stage_started_from_a_rebuilt_state_file_says_so(tmp_path):
     (tmp_path / "report" / "network_gone_00-load-p0.01.png").write_bytes(b"an earlier build's figure")
     text = report.build(tmp_path, tmp_path / "report").read_text()
     assert not (tmp_path / "report" / "network_gone_00-load-p0.01.png").exists() and (tmp_path / "report" / "phi_vs_pressure.png").is_file()
-    lines = [l for l in text.splitlines() if l.startswith("| 0") and l.endswith("|")]
+    stages = (tmp_path / "report" / report.STAGES_FILE).read_text()
+    lines = [l for l in stages.splitlines() if l.startswith("| 0") and l.endswith("|")]
     assert any(l.startswith("| 00-load-p0.01 |") and l.endswith("| the fluid |") for l in lines)
     assert any(l.startswith("| 01-load-p0.01334 |") and l.endswith("| 00-load-p0.01, rebuilt from its state file |") for l in lines)
     assert any(l.startswith("| 02-load-p0.01778 |") and l.endswith("| 01-load-p0.01334 |") for l in lines)
@@ -182,7 +184,9 @@ def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_pa
     text = report.build(tmp_path, tmp_path / "report").read_text()
     assert "| cohesionless | defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 2 / 4 | 0.8000 +- 0.0014 | -0.0110 | 4.000 | 0.85 | 50 | 1 |" in text
     assert "| cohesionless | cell_mass 10 | 0 / 4 | missing |" in text and "| type1 | cell_mass 10 | 0 / 4 | missing | paper 0.723 +- 0.001 |" in text
-    assert "| 00-load-p1e-05 | P/K_N = 1e-05 |" in text and "| 0.90 | the fluid |" in text  # the stage table's rate column
+    stages = (tmp_path / "report" / report.STAGES_FILE).read_text()  # the appendix, linked from the report
+    assert f"]({report.STAGES_FILE})" in text and "## cell-dynamics / base-s1" in stages and "| 00-load-p1e-05 |" not in text
+    assert "| 00-load-p1e-05 | P/K_N = 1e-05 |" in stages and "| 0.90 | the fluid |" in stages  # the stage table's rate column
     assert "No sample outside the numerical studies" in text  # a numerical study stays out of the paper's tables
 
 
