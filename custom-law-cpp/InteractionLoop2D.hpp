@@ -73,10 +73,11 @@ private:
 	bool                 tracked  = false; //!< the table, farPairs and the sums are those of the last step (false: start anew)
 	Real                 moved    = 0;     //!< sum over the steps of twice the largest displacement of a disk [L]
 	Real                 strained = 0;     //!< sum over the steps of the change of the cell's hSize (Frobenius norm) [L]
-	Matrix3r             lastHSize        = Matrix3r::Zero();
-	Real                 lastDetection    = 0;
-	bool                 lastPeriodic     = false;
-	long                 lastInteractions = -1;
+	// what the last step had, to tell motion from any other change
+	Matrix3r lastHSize        = Matrix3r::Zero(); //!< the cell's hSize [L]
+	Real     lastDetection    = 0;                //!< Ig2_Sphere_Sphere_ScGeom.interactionDetectionFactor [-]
+	bool     lastPeriodic     = false;            //!< Scene.isPeriodic
+	long     lastInteractions = -1;               //!< the size of the interaction container [-]
 	//! Start the step's far-pair bookkeeping: carry it on if nothing but motion changed since the last step (bodies, radii,
 	//! detection factor, periodicity, number of interactions: else every interaction is visited)
 	void trackFarPairs(bool sameDisks, Real detectionFactor, long size);
