@@ -165,16 +165,53 @@ def provenance(df: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-def not_started(results: Path) -> list[str]:
-    """The rows of each table under yade-scripts/tables with no finished stage, none under way and none failed yet."""
-    lines = []
+def unstarted_rows(results: Path) -> dict[str, tuple[int, list[str]]]:
+    """For each table under yade-scripts/tables (by its name, that of its study's folder): its number of rows and
+    those with no finished stage, none under way and none failed yet."""
+    out = {}
     for table in sorted(numerics.TABLES.glob("*.table")):
         rows = [r.description for r in numerics.check_table(table)]
-        missing = [d for d in rows
-                   if not any((Path(results) / table.stem / d / f).is_file() for f in ("summary.csv", "progress.json", "failure.json"))]
-        if missing:
-            lines.append(f"- {table.stem} ({len(rows) - len(missing)} of {len(rows)} started): {', '.join(missing)}")
+        out[table.stem] = (len(rows), [d for d in rows if not any((Path(results) / table.stem / d / f).is_file()
+                                                                  for f in ("summary.csv", "progress.json", "failure.json"))])
+    return out
+
+
+def not_started(results: Path) -> list[str]:
+    """The rows of each table under yade-scripts/tables with no finished stage, none under way and none failed yet."""
+    lines = [f"- {stem} ({n - len(missing)} of {n} started): {', '.join(missing)}"
+             for stem, (n, missing) in unstarted_rows(results).items() if missing]
     return lines or ["- none"]
+
+
+def standing(every: pd.DataFrame, results: Path) -> str:
+    """Where the study stands, one row per study: its samples with every planned stage done (samples.expected_stages),
+    those with some done or one under way (stages done / planned; "failed" with a failure.json), those another
+    replaces (samples.superseded), and its table's rows not started.  The paper's series first, by name; the
+    numerical studies (NUMERICS_STUDIES) by count of complete samples."""
+    unstarted = unstarted_rows(results)
+    done_rows = dict(tuple(every.groupby("folder"))) if len(every) else {}
+    folders = {Path(f) for f in done_rows} | {f.parent for pat in ("*/*/progress.json", "*/*/failure.json")
+                                              for f in Path(results).glob(pat)}
+    studies = sorted({f.parent.name for f in folders} | set(unstarted), key=lambda s: (s in NUMERICS_STUDIES, s))
+    lines = ["| study | complete | under way (stages done / planned) | superseded | not started |", "|---|---|---|---|---|"]
+    for study in studies:
+        done, going, replaced = [], [], []
+        for folder in sorted(f for f in folders if f.parent.name == study):
+            n_done = len(done_rows.get(str(folder), ()))
+            planned = expected_stages(folder)
+            if superseded(folder) is not None:
+                replaced.append(folder.name)
+            elif planned is not None and n_done >= planned:
+                done.append(folder.name)
+            else:
+                failed = ", failed" if (folder / "failure.json").is_file() else ""
+                going.append(f"{folder.name} ({n_done} / {planned if planned else '?'}{failed})")
+        missing = unstarted.get(study, (0, []))[1]
+        if not (done or going or replaced or missing):
+            continue
+        named = f": {', '.join(done)}" if done and study not in NUMERICS_STUDIES else ""
+        lines.append(f"| {study} | {len(done)}{named} | {', '.join(going) or '-'} | {', '.join(replaced) or '-'} | {', '.join(missing) or '-'} |")
+    return "\n".join(lines)
 
 
 def in_progress(results: Path) -> list[str]:
@@ -552,7 +589,11 @@ def build(results: Path, out: Path) -> Path:
     if every.empty:
         parts += ["No study under results/ yet.", "", *one_step]
     else:
-        parts += ["## Samples and provenance", "", provenance(every), "",
+        parts += ["## Where the study stands", "",
+                  "Samples by study (the paper's series first; a stage under way is not counted done). "
+                  "What each sample's remaining stages should cost: \"Work left\", at the end of the next section.", "",
+                  standing(every, results), "",
+                  "## Samples and provenance", "", provenance(every), "",
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",
                   *in_progress(results), "",

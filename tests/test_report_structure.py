@@ -321,3 +321,27 @@ def test_a_folder_with_copied_stages_but_not_run_yet_is_left_out_with_a_warning(
     df = load_samples(tmp_path)
     assert list(df["sample"].unique()) == ["t2"]
     assert "t2-copy: a summary.csv without parameters.json (not run yet): left out" in capsys.readouterr().err
+
+
+def test_where_the_study_stands_counts_each_samples_stages_against_its_plan(tmp_path):
+    """Four samples of one study, each planning two stages: one with both done, one with one done, one with none done
+    but a stage under way (progress.json), one replaced by another (superseded.txt); a fifth with a failed stage. The
+    status table sorts each into its column, with its stages done over planned."""
+    a = lattice_state(n_side=4)
+    plan = [dict(stage="00-load-p0.01", parent=None, branch="load"), dict(stage="01-load-p0.01334", parent="00-load-p0.01", branch="load")]
+    rows = [summary_row("00-load-p0.01", 0.01, 0.785), summary_row("01-load-p0.01334", 0.01334, 0.79)]
+    for name, done in (("full", 2), ("half", 1), ("old", 1), ("broken", 1)):
+        write_sample(tmp_path / "series" / name, ContactLaw(), Preparation(kind="type1"), rows[:done],
+                     {r["stage"]: a for r in rows[:done]})
+    going = tmp_path / "series" / "going"
+    going.mkdir(parents=True)
+    (going / "parameters.json").write_text((tmp_path / "series" / "half" / "parameters.json").read_text())
+    (going / "progress.json").write_text(json.dumps(dict(stage="00-load-p0.01", loop="equilibrium", steps=10, sim_time=1.0, wall_time_s=1.0,
+                                                         phi=0.5, date="today", git="abc")))
+    for name in ("full", "half", "old", "broken", "going"):
+        (tmp_path / "series" / name / "stages.json").write_text(json.dumps(plan))
+    (tmp_path / "series" / "old" / "superseded.txt").write_text("by full\n")
+    (tmp_path / "series" / "broken" / "failure.json").write_text(json.dumps(dict(stage="01-load-p0.01334", message="diverged")))
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    assert "| series | 1: full | broken (1 / 2, failed), going (0 / 2), half (1 / 2) | old | - |" in text
+    assert text.index("## Where the study stands") < text.index("## Samples and provenance")
