@@ -110,4 +110,5 @@ def main(argv):
     print(markdown(r))
 
 
-main(sys.argv[1:])
+if __name__ == "__main__":  # yade -x runs a script as __main__; an import only defines
+    main(sys.argv[1:])

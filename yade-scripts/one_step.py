@@ -145,4 +145,5 @@ def main(argv):
               f"stress/P from {row['lowest_stress_over_p']:.2f} to {row['peak_stress_over_p']:.2f}", flush=True)
 
 
-main(sys.argv[1:])
+if __name__ == "__main__":  # yade -x runs a script as __main__; an import only defines
+    main(sys.argv[1:])

@@ -64,4 +64,5 @@ def main(argv):
         sys.exit(EX_TEMPFAIL)
 
 
-main(sys.argv[1:])
+if __name__ == "__main__":  # yade -x runs a script as __main__; an import only defines
+    main(sys.argv[1:])

@@ -145,4 +145,5 @@ def markdown(r: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-main(sys.argv[1:])
+if __name__ == "__main__":  # yade -x runs a script as __main__; an import only defines
+    main(sys.argv[1:])
