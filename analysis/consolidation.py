@@ -49,6 +49,13 @@ class Eq11Fit:
     phi_max: float
     errors: dict  # one standard error of lam, alpha, p1, phi0 from the fit's covariance
 
+    @property
+    def determined(self) -> bool:
+        """Whether the points constrain every parameter of Eq. 11: finite errors, and P1* known to better than
+        itself.  A loading branch that stops in regime II (a straight line in 1/Phi against ln P*) leaves the
+        crossover P1* to regime III, hence alpha and Phi_max, free."""
+        return all(np.isfinite(v) for v in self.errors.values()) and self.errors["p1"] < self.p1
+
 
 def fit_eq11(p, phi, p0: float, guess=(0.3, 1.0, 0.5)) -> Eq11Fit:
     """Least squares on 1/Phi of Eq. 11 over the given points (loading branch, P* >= P0*)."""

@@ -486,6 +486,10 @@ def table_iii(df: pd.DataFrame) -> str:
             except RuntimeError:
                 lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (the fit of Eq. 11 did not converge) | | | | | {eq9_cell(pts, p0)} | {refs} |")
                 continue
+            if not f.determined:
+                lines.append(f"| {sample} | {mur:g} | {len(pts)} | undetermined (loading states up to P* = {pts.p_star.max():.3g} only: "
+                             f"Eq. 11's P1*, alpha and Phi_max are not constrained yet) | | | | | {eq9_cell(pts, p0)} | {refs} |")
+                continue
             curves.append((pts.p_star.values, pts.phi.values))
             sizes_of.append(int(g.n.iloc[0]))
             e = f.errors

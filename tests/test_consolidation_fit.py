@@ -73,3 +73,15 @@ def test_eq11s_smooth_steps_are_eq9s_far_below_p1():
     p = 0.0316 * 10 ** (np.arange(0, 6) / 8)
     inv = 1 / fit["phi0"] - fit["lam"] * np.log(p / fit["p0"])
     assert jumps.smooth_steps(p, **fit) == pytest.approx(np.log(inv[:-1] / inv[1:]), rel=1e-9)
+
+
+def test_a_loading_that_stops_in_regime_ii_leaves_eq11_undetermined():
+    """Nine states on Eq. 9's straight line (1/Phi linear in ln P*, regime II) from P0* to 10 P0*: the crossover P1*
+    to regime III is free, and the fit says so; the paper's whole ladder to 13.33 (the test above) constrains it."""
+    rng = np.random.default_rng(1)
+    p = 0.0178 * 10 ** (np.arange(9) / 8)
+    phi = 1 / (cons.eq9(p, 0.386, 0.25, 0.0178) + rng.normal(0, 1e-4, p.size))
+    assert not cons.fit_eq11(p, phi, p0=0.0178).determined
+    p = 0.0316 * 10 ** (np.arange(0, 23) / 8)
+    phi = 1 / cons.eq11(p, **RR) + rng.normal(0, 5e-4, p.size)
+    assert cons.fit_eq11(p, phi, p0=RR["p0"]).determined
