@@ -231,7 +231,8 @@ class Loading:
                     for about this one (the paper: 0.688 at N = 1400); cohesionless
                     at N = 400, 0.802 for this one, 0.808 for one 10 times heavier
                     (paper 0.811), and type 1 without RR 0.704, 0.698 (0.723)
-                    (tables/cell-dynamics.table).  With this mass the compression
+                    (tables/cell-dynamics.table; 0.714 with this mass and
+                    cell_damping = 0).  With this mass the compression
                     is limited by the cell's inertia (its acceleration falls as
                     1 / N), not by I_a: each stage's summary row has its largest
                     strain rate over the limit, max_rate_over_limit.  One loading
