@@ -25,7 +25,7 @@
 #                    revision before a plugin change), alternately on two checkpoints of t2RR-s1 (this
 #                    machine only): steps/s and whether they give the same bits (results/benchmark/builds.md)
 #   make bench-moduli  the elastic-moduli solve against N, 1400 to 11200 (results/benchmark/moduli.md)
-#   make one-step    the report's "one loading step against a numerical setting" (yade-scripts/one_step.py,
+#   make one-step    the report's "one pressure step against a numerical setting" (yade-scripts/one_step.py,
 #                    results/one-step/): loading steps of the default sample rerun from their
 #                    committed states with cell_mass 0.01 to 10 (two) and 0.01, 1 (Table IV's), one of
 #                    the N = 1400 sample with 0.01 and 1 (about 1.5 h on one core); and the first two
@@ -33,7 +33,9 @@
 #                    (changes of 1e-6 that show the step's chaos); the first compression (P* = 0 -> 0.01)
 #                    of the N = 1400 samples t2RR-s1..s3 and of the N = 800 and 400 error-vs-time samples
 #                    (n800-s21..s23, ref-s21..s23, whose states only this machine has) with cell_mass 0.01
-#                    and 1 (another 4 h); values already run are skipped
+#                    and 1 (another 4 h); the first unloading step (P* = 13.34 -> 10) of t2-s3 and t2-s1
+#                    with cell_damping 0.25 (three replicas, 0.2499999-0.2500001) and 0 (about 0.6 h);
+#                    values already run are skipped
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
 # the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
@@ -112,6 +114,8 @@ one-step: $(YADE)
 	for s in n800-s21 n800-s22 n800-s23 ref-s21 ref-s22 ref-s23; do state=results/error-vs-time/$$s/states/prep-p0.npz; \
 		if [ ! -f $$state ]; then echo "one-step: skipped $$state (not committed: only the machine that ran $$s has it)"; continue; fi; \
 		$(ONE_STEP) $$state --to 0.01 --set cell_mass=0.01,1 || exit 1; done
+	for s in t2-s3 t2-s1; do $(ONE_STEP) results/series-n1400/$$s/states/25-load-p13.34.npz --to 10 \
+		--set cell_damping=0.25,0.2500001,0.2499999,0 || exit 1; done
 
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table

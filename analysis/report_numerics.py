@@ -723,18 +723,19 @@ def stress_over_1t(trace: pd.DataFrame, p: float) -> pd.Series:
 
 
 def one_step(results: Path, out: Path) -> list[str]:
-    """One loading step rerun from the same saved state with several values of a numerical setting
+    """One pressure step (loading or unloading) rerun from the same saved state with several values of a numerical setting
     (yade-scripts/one_step.py, results/one-step/<case>/runs.csv and trace-<value>.csv): the step's Phi,
     its duration, the range of the stress over P on the way, against the value; a figure of the traces."""
     cases = sorted(Path(results).glob("one-step/*/runs.csv"))
     if not cases:
         return ["No one-step experiment under results/one-step/ yet (yade-scripts/one_step.py)."]
-    lines = ["Each row: the scene rebuilt from the saved state, the pressure raised by one step of the ladder and the "
+    lines = ["Each row: the scene rebuilt from the saved state, the pressure raised (or lowered) by one step of the ladder and the "
              "packing equilibrated as a stage of the study does, with one setting changed. Stress: the mean of the two "
              "diagonal 2D stresses (compression positive) over the imposed P, sampled every 0.05 inertial times (the figures "
              "show its running mean over one inertial time T, the table its extremes). The paper gives neither the mass of its "
-             "cell nor its damping; the study's default is cell_mass 1 (the disks' total mass). Values within 1e-5 of the "
-             "default (time-step factors 0.0999998-0.1000002: changes no discretisation error can follow) are replicas: their "
+             "cell nor its damping; the study's defaults are cell_mass 1 (the disks' total mass) and cell_damping 0.25. "
+             "Values within 1e-5 of the default (time-step factors 0.0999998-0.1000002: changes no discretisation error can "
+             "follow) are replicas: their "
              "spread shows how far the step's chaos alone moves Phi, the floor against which the other values are read.", "",
              "| state | step | setting | value | Phi before | Phi after | Delta Phi | Phi after - default's | duration [T] | "
              "stress / P (lowest, highest) | largest kinetic energy per grain [F0 a] | largest strain rate / limit | equilibrated | wall [s] |",

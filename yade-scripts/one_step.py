@@ -1,4 +1,4 @@
-"""One loading step, rerun from a saved equilibrium state with other values of a numerical
+"""One pressure step (loading or unloading), rerun from a saved equilibrium state with other values of a numerical
 setting: how much does the step's collapse depend on it?  Run by yade:
 
     yade -n -x yade-scripts/one_step.py STATE --to P --set NAME=V1,V2,... [--out FOLDER]
