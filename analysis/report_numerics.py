@@ -748,11 +748,11 @@ def one_step(results: Path, out: Path) -> list[str]:
         same = r[(r.value / value0 - 1).abs() < 1e-5]
         if len(same) > 1:
             replicas.append(f"- {runs.parent.name}: {len(same)} replicas of {r.setting.iloc[0]} = {value0:g}, Phi after "
-                            f"{same.phi.mean():.4f} +- {same.phi.std(ddof=1):.4f} (range {same.phi.min():.4f}-{same.phi.max():.4f}), "
+                            f"{same.phi.mean():.5f} +- {same.phi.std(ddof=1):.1e} (range {same.phi.min():.5f}-{same.phi.max():.5f}), "
                             f"duration {same.duration.min():.0f}-{same.duration.max():.0f} T")
         for _, x in r.iterrows():
-            lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {x.setting} | {x.value:.7g} | {x.phi_start:.4f} | {x.phi:.4f} | "
-                         f"{x.phi - x.phi_start:+.4f} | {f'{x.phi - default.iloc[0]:+.4f}' if len(default) else '-'} | {x.duration:.1f} | "
+            lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {x.setting} | {x.value:.7g} | {x.phi_start:.5f} | {x.phi:.5f} | "
+                         f"{x.phi - x.phi_start:+.2e} | {f'{x.phi - default.iloc[0]:+.2e}' if len(default) else '-'} | {x.duration:.1f} | "
                          f"{x.lowest_stress_over_p:.2f}, {x.peak_stress_over_p:.2f} | "
                          f"{x.max_kinetic:.2g} | {x.max_rate_over_limit:.3f} | {x.equilibrated} | {x.wall_time_s:.0f} |")
         fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.6))

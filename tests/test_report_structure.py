@@ -207,11 +207,11 @@ def test_the_one_step_experiment_lists_each_value_with_its_collapse_and_draws_it
                           rate1=0 * t, rate2=0 * t)).to_csv(folder / f"trace-{v}.csv", index=False)
     text = report.build(tmp_path, tmp_path / "report").read_text()
     lines = [l for l in text.splitlines() if l.startswith("| results/default/t2RR-n300/states/09-load-p0.1334.npz")]
-    assert len(lines) == 3 and "| cell_mass | 0.01 | 0.6189 | 0.6885 | +0.0696 | +0.0361 | 21.8 | 0.39, 1.87 |" in lines[0]
-    assert "| cell_mass | 1 | 0.6189 | 0.6524 | +0.0335 | +0.0000 | 45.0 | 0.36, 1.77 |" in lines[1]
-    assert "| cell_mass | 1.000001 | 0.6189 | 0.6624 | +0.0435 | +0.0100 |" in lines[2]
+    assert len(lines) == 3 and "| cell_mass | 0.01 | 0.61890 | 0.68850 | +6.96e-02 | +3.61e-02 | 21.8 | 0.39, 1.87 |" in lines[0]
+    assert "| cell_mass | 1 | 0.61890 | 0.65240 | +3.35e-02 | +0.00e+00 | 45.0 | 0.36, 1.77 |" in lines[1]
+    assert "| cell_mass | 1.000001 | 0.61890 | 0.66240 | +4.35e-02 | +1.00e-02 |" in lines[2]
     # the default and its replica: their spread, the step's chaos (std of 0.6524 and 0.6624: 0.0071)
-    assert "2 replicas of cell_mass = 1, Phi after 0.6574 +- 0.0071 (range 0.6524-0.6624)" in text
+    assert "2 replicas of cell_mass = 1, Phi after 0.65740 +- 7.1e-03 (range 0.65240-0.66240)" in text
     assert (tmp_path / "report" / "one_step_t2RR-n300-09-load-p0.1334-cell_mass.png").is_file()
 
 
