@@ -617,7 +617,8 @@ def build(results: Path, out: Path) -> Path:
                   "## Stiff and extreme cases (issue 6)", "", *numerics.extremes(every, results), "",
                   "## The cell's dynamics and the solid fraction of direct compressions", "",
                   *numerics.cell_dynamics(every, {"cohesionless": paper("Phi", "cohesionless noRR P/K_N=1e-5"),
-                                                  "type1": paper("Phi", "type 1 noRR P*=0.01")}), "",
+                                                  "type1": paper("Phi", "type 1 noRR P*=0.01"),
+                                                  "type2": paper("Phi", "type 2 noRR P*=0.01")}), "",
                   "## The quench's damping ratio (issue 6)", "", *numerics.quench_zeta(every),
                   "At N = 1400, real stages rerun with a setting changed:", "", *numerics.stage_variants(results),
                   *one_step]

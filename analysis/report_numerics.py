@@ -598,13 +598,14 @@ CELL_SETTINGS = {"base": "defaults: cell_mass 1, cell_damping 0.25, I_a 0.05", "
 
 
 def cell_dynamics(df: pd.DataFrame, paper_phi: dict) -> list[str]:
-    """Phi of direct compressions from the fluid (cohesionless and type 1, no RR) against the cell's mass and damping
+    """Phi of direct compressions (cohesionless, type 1 and type 2, no RR) against the cell's mass and damping
     and I_a (yade-scripts/tables/cell-dynamics.table): mean and spread over seeds, beside the paper's Table II value
     of the kind (paper_phi: kind -> (value, error))."""
     rows = check_table(TABLES / "cell-dynamics.table")
     sel = df[df.study == "cell-dynamics"] if len(df) else df
     lines = [f"Disks without RR, N = {rows[0].prep.n}, compressed from the fluid (Phi_I = 0.36): cohesionless to P / K_N = 1e-5, "
-             "type 1 to P* = 0.01; one numerical choice changed per setting. The strain-rate column is the largest cell "
+             "type 1 to P* = 0.01; type 2 aggregated at Phi_I, equilibrated at P = 0, then compressed to P* = 0.01 (only "
+             "this last compression is a cell's). One numerical choice changed per setting. The strain-rate column is the largest cell "
              "strain rate of the compression over its limit I_a / T (1: the limit binds).", "",
              "| kind | setting | seeds done / planned | Phi (mean +- spread) | Phi - paper (N = 1400) | z | largest strain rate / limit | "
              "time to equilibrium [T] | wall [s] |",
@@ -613,7 +614,7 @@ def cell_dynamics(df: pd.DataFrame, paper_phi: dict) -> list[str]:
     for kind, s in settings:
         planned = [r.description for r in rows if (r.prep.kind, setting_of(r.description)) == (kind, s)]
         g = sel[sel["sample"].isin(planned)] if len(sel) else sel
-        label = CELL_SETTINGS.get(s.removeprefix("t1-"), s)
+        label = CELL_SETTINGS.get(s.removeprefix("t1-").removeprefix("t2-"), s)
         ref, ref_pm = paper_phi[kind]
         if g.empty:
             lines.append(f"| {kind} | {label} | 0 / {len(planned)} | missing | paper {ref:g} +- {ref_pm:g} | | | | |")
