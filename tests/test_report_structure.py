@@ -185,6 +185,13 @@ def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_pa
     assert "| cohesionless | defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 2 / 4 | 0.8000 +- 0.0014 | -0.0110 | 4.000 | 0.85 | 50 | 1 |" in text
     assert "| cohesionless | cell_mass 10 | 0 / 4 | missing |" in text and "| type1 | cell_mass 10 | 0 / 4 | missing | paper 0.723 +- 0.001 |" in text
     assert "| type2 | cell_damping 0 | 0 / 4 | missing | paper 0.472 +- 0.008 |" in text  # type 2 against its own Table II row
+    # a type 2 sample has two preparation stages before its compression: only the compression's Phi counts
+    folder = tmp_path / "cell-dynamics" / "t2-base-s1"
+    rows = [dict(summary_row(st, 0.0 if st.startswith("prep") else 0.01, phi, f0=1.0), sim_time=100.0, max_rate_over_limit=0.05)
+            for st, phi in (("prep-aggregated", 0.36), ("prep-p0", 0.3602), ("00-load-p0.01", 0.4951))]
+    write_sample(folder, ContactLaw(mur_over_a=0), Preparation(kind="type2", n=400, seed=1), rows, {})
+    text = report.build(tmp_path, tmp_path / "report").read_text()
+    assert "| type2 | defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 1 / 4 | 0.4951 | +0.0231 |" in text
     stages = (tmp_path / "report" / report.STAGES_FILE).read_text()  # the appendix, linked from the report
     assert f"]({report.STAGES_FILE})" in text and "## cell-dynamics / base-s1" in stages and "| 00-load-p1e-05 |" not in text
     assert "| 00-load-p1e-05 | P/K_N = 1e-05 |" in stages and "| 0.90 | the fluid |" in stages  # the stage table's rate column
