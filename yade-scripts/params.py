@@ -246,8 +246,8 @@ class Loading:
     cell_damping    growDamping of the cell's equation of motion (PeriStressController2D, as PeriTriaxController)
                     (the grains themselves are not damped).  Not in the paper; undamped (0), the direct
                     compressions end closer to Table II (N = 400: cohesionless 0.805, type 1 0.714 against
-                    0.802, 0.704), while type 2's seed-to-seed spread (0.03-0.06) hides the change
-                    (tables/cell-dynamics.table, README).
+                    0.802, 0.704), type 2 +0.026 +- 0.013 denser, further from it (0.522 against
+                    0.496, seed-to-seed spread 0.03-0.06; tables/cell-dynamics.table, README).
     e_t, e_r        restitutions of a tangential and a rolling contact viscosity
                     (CohPowderMat.zetaT, zetaR are their damping ratios), NOT in the
                     paper's law: 1 = none.  With the
