@@ -614,7 +614,7 @@ def cell_dynamics(df: pd.DataFrame, paper_phi: dict) -> list[str]:
     for kind, s in settings:
         planned = [r.description for r in rows if (r.prep.kind, setting_of(r.description)) == (kind, s)]
         g = sel[sel["sample"].isin(planned)] if len(sel) else sel
-        g = g.groupby("sample").tail(1) if len(g) else g  # the compression's stage (type 2's first two prepare the gel)
+        g = g[g.branch == "load"] if len(g) else g  # the compression's stage (type 2's "prep" stages make the gel)
         label = CELL_SETTINGS.get(s.removeprefix("t1-").removeprefix("t2-"), s)
         ref, ref_pm = paper_phi[kind]
         if g.empty:

@@ -187,8 +187,9 @@ def test_the_cell_dynamics_study_sets_each_settings_phi_beside_the_papers(tmp_pa
     assert "| type2 | cell_damping 0 | 0 / 4 | missing | paper 0.472 +- 0.008 |" in text  # type 2 against its own Table II row
     # a type 2 sample has two preparation stages before its compression: only the compression's Phi counts
     folder = tmp_path / "cell-dynamics" / "t2-base-s1"
-    rows = [dict(summary_row(st, 0.0 if st.startswith("prep") else 0.01, phi, f0=1.0), sim_time=100.0, max_rate_over_limit=0.05)
-            for st, phi in (("prep-aggregated", 0.36), ("prep-p0", 0.3602), ("00-load-p0.01", 0.4951))]
+    rows = [dict(summary_row(st, p, phi, branch=branch, f0=1.0), sim_time=100.0, max_rate_over_limit=0.05)
+            for st, branch, p, phi in (("prep-aggregated", "prep", 0.0, 0.36), ("prep-p0", "prep", 0.0, 0.3602),
+                                       ("00-load-p0.01", "load", 0.01, 0.4951))]
     write_sample(folder, ContactLaw(mur_over_a=0), Preparation(kind="type2", n=400, seed=1), rows, {})
     text = report.build(tmp_path, tmp_path / "report").read_text()
     assert "| type2 | defaults: cell_mass 1, cell_damping 0.25, I_a 0.05 | 1 / 4 | 0.4951 | +0.0231 |" in text
