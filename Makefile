@@ -116,6 +116,8 @@ one-step: $(YADE)
 		$(ONE_STEP) $$state --to 0.01 --set cell_mass=0.01,1 || exit 1; done
 	for s in t2-s3 t2-s1; do $(ONE_STEP) results/series-n1400/$$s/states/25-load-p13.34.npz --to 10 \
 		--set cell_damping=0.25,0.2500001,0.2499999,0 || exit 1; done
+	for s in special-n1400/t2RR-v0.095 default/t2RR-n300; do $(ONE_STEP) results/$$s/states/prep-p0.npz --to 0.01 \
+		--set cell_mass=1,10 || exit 1; done
 
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table

@@ -522,6 +522,7 @@ def physics_sections(df: pd.DataFrame, out: Path) -> list[str]:
               "## Consolidation", "", phi_max(df), "", f"![Phi against pressure]({figure_phi(df, out)})", "",
               "### Against the aggregation's agitation and the rolling resistance (Figs. 8-9)", "",
               f"![Phi and z by case]({fig8})" if (fig8 := cases.figure_cases(df, out)) else "missing (no type 2 sample yet)", "",
+              *cases.agitation(every), "",
               "### Type 1 against type 2 (Fig. 6)", "", *cases.types(df, out), "",
               "### From a lower first pressure (Fig. 12)", "", *cases.low_first_pressure(df, eq11_of("mu_R/a=0.005"), out), "",
               "## Table III: fit of Eq. 11 (regimes II-III)", "",

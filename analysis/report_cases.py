@@ -16,7 +16,7 @@ import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
-from report_numerics import main_series_samples  # noqa: E402
+from report_numerics import default_numerics, main_series_samples  # noqa: E402
 from samples import parameters  # noqa: E402
 from params import Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
 
@@ -94,6 +94,41 @@ def figure_cases(df: pd.DataFrame, out: Path) -> str | None:
     axes[1].set_title("The same samples' z (Fig. 9)", fontsize=10)
     axes[0].legend(fontsize=7)
     return plotting.save(fig, out / "consolidation_cases.png")
+
+
+def agitation(every: pd.DataFrame) -> list[str]:
+    """Section III C 3 (Figs. 8-9) in numbers: every type 2 sample loaded from the main series' first pressure with
+    every numerical setting at its default (report_numerics.default_numerics), of any N and study, grouped by V0/V*,
+    RR and N: z at P = 0 (stage prep-p0), Phi and z at the first pressure (its first loading stage); mean +- the
+    seeds' std.  A gel counts once (the same V0/V*, RR, N and seed: reruns of its compression, as quench-zeta's, are
+    left out after the first, in study and sample order).  Rows of N = 400 set the V0/V* = 0.095 sample (too slow to aggregate at N = 1400) beside samples of
+    its own size."""
+    first = Preparation(kind="type2").first_pressure
+    sel = every[(every.kind == "type2") & (every.source == "")] if len(every) else every
+    rows = []
+    for _, g in sel.groupby(["study", "sample"]) if len(sel) else []:
+        params = parameters(g.folder.iloc[0])
+        if params["preparation"].get("first_pressure", first) != first or not default_numerics(params):
+            continue
+        p0, p1 = g[g.stage == "prep-p0"], g[(g.branch == "load") & np.isclose(g.p_star, first, rtol=1e-9)]
+        if len(p0) and len(p1):
+            law = params["law"]
+            rows.append(dict(v0=params["preparation"]["v0_over_vstar"], mur=law["mur_over_a"], kr=law["kr_over_kn_a2"] if law["mur_over_a"] > 0 else 0.0,
+                             n=int(g.n.iloc[0]), seed=params["preparation"]["seed"], z0=p0.z.iloc[0], phi=p1.phi.iloc[0], z=p1.z.iloc[0]))
+    if not rows:
+        return ["missing (no type 2 sample with the default numerics compressed to its first pressure yet)"]
+    fmt = lambda x: f"{x.mean():.3f}" + (f" +- {x.std(ddof=1):.3f}" if len(x) > 1 else "")  # noqa: E731
+    lines = [f"Type 2 samples from the main series' first pressure, every numerical setting at its default, any study: z at P = 0 "
+             f"(after the aggregation at Phi_I) and Phi, z at P* = {first:g}; mean +- seeds' std. The paper (section III C 3, "
+             "paper I): z at P = 0 above 3 for V0/V* = 100, near 2 for V0/V* about 0.1; the effect on z strongly reduced "
+             "at P* = 0.01; a decrease of V0, like a larger RR, \"stabilizes looser systems under low P*, with smaller "
+             "coordination numbers\".", "",
+             f"| mu_R/a | K_R/(K_N a^2) | N | V0/V* | samples | z at P = 0 | Phi at P* = {first:g} | z at P* = {first:g} |",
+             "|---|---|---|---|---|---|---|---|"]
+    gels = pd.DataFrame(rows).drop_duplicates(["v0", "mur", "kr", "n", "seed"])
+    for (mur, kr, n, v0), h in gels.groupby(["mur", "kr", "n", "v0"]):
+        lines.append(f"| {mur:g} | {kr:g} | {n} | {v0:g} | {len(h)} | {fmt(h.z0)} | {fmt(h.phi)} | {fmt(h.z)} |")
+    return lines
 
 
 def low_first_pressure(df: pd.DataFrame, eq11: dict, out: Path) -> list[str]:

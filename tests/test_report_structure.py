@@ -244,6 +244,30 @@ def test_figs_8_9_take_the_type_2_samples_of_the_papers_size_by_case(tmp_path):
     assert cases.figure_cases(df[df["sample"] == "small"], tmp_path) is None
 
 
+def test_the_agitation_table_counts_each_gel_once_at_its_own_size_with_the_default_numerics(tmp_path):
+    """Section III C 3 in numbers: two seeds of the main case pool (Phi 0.53, 0.55: 0.540 +- 0.014), a rerun of the
+    first seed's gel in another study counts once, V0/V* = 0.095 at N = 400 has its own row; a sample with another
+    time step, one loaded from a lower first pressure and a type 1 sample are left out."""
+    def rows(z0, phi, z, first=0.01):
+        return [dict(summary_row("prep-p0", 0.0, 0.36, branch="prep"), z=z0),
+                dict(summary_row(f"00-load-p{first:g}", first, phi), z=z)]
+    rr = ContactLaw(mur_over_a=0.005)
+    samples = {("series", "main"): (Preparation(kind="type2"), Loading(), rows(2.6, 0.53, 2.9)),
+               ("series", "main2"): (Preparation(kind="type2", seed=2), Loading(), rows(2.5, 0.55, 3.0)),
+               ("zrerun", "again"): (Preparation(kind="type2"), Loading(), rows(2.6, 0.60, 2.9)),
+               ("special", "slow"): (Preparation(kind="type2", n=400, v0_over_vstar=0.095, seed=14), Loading(), rows(2.0, 0.62, 2.89)),
+               ("special", "dt"): (Preparation(kind="type2", seed=3), Loading(dt_safety=0.05), rows(2.6, 0.70, 2.9)),
+               ("special", "low"): (Preparation(kind="type2", first_pressure=0.002, seed=4), Loading(), rows(2.6, 0.45, 2.9, 0.002)),
+               ("special", "one"): (Preparation(kind="type1", seed=5), Loading(), rows(2.6, 0.69, 2.9))}
+    for (study, name), (prep, loading, stage_rows) in samples.items():
+        write_sample(tmp_path / study / name, rr, prep, stage_rows, {}, loading)
+    df = load_samples(tmp_path)
+    lines = [l for l in cases.agitation(df) if l.startswith("| 0.005")]
+    assert lines == ["| 0.005 | 0.0001 | 400 | 0.095 | 1 | 2.000 | 0.620 | 2.890 |",
+                     "| 0.005 | 0.0001 | 1400 | 9.5 | 2 | 2.550 +- 0.071 | 0.540 +- 0.014 | 2.950 +- 0.071 |"]
+    assert cases.agitation(df[df["sample"] == "one"])[0].startswith("missing")
+
+
 def test_fig_12_measures_a_low_first_pressure_sample_against_eq9_extrapolated(tmp_path):
     """A sample loaded from P* = 0.002 on Eq. 9 (Table III's RR parameters) but 0.004 above it at 0.00475, and one
     state beyond P0* far from it (not counted): its largest distance is 0.004, over the states up to P0*."""
