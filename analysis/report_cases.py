@@ -101,8 +101,8 @@ def agitation(every: pd.DataFrame) -> list[str]:
     every numerical setting at its default (report_numerics.default_numerics), of any N and study, grouped by V0/V*,
     RR and N: z at P = 0 (stage prep-p0), Phi and z at the first pressure (its first loading stage); mean +- the
     seeds' std.  A gel counts once (the same V0/V*, RR, N and seed: reruns of its compression, as quench-zeta's, are
-    left out after the first, in study and sample order).  Rows of N = 400 set the V0/V* = 0.095 sample (too slow to aggregate at N = 1400) beside samples of
-    its own size."""
+    left out after the first, in study and sample order).  Rows of N = 400 set the V0/V* = 0.095 sample (too slow to
+    aggregate at N = 1400) beside samples of its own size."""
     first = Preparation(kind="type2").first_pressure
     sel = every[(every.kind == "type2") & (every.source == "")] if len(every) else every
     rows = []
