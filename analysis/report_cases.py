@@ -16,7 +16,7 @@ import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
-from report_numerics import default_numerics, main_series_samples  # noqa: E402
+from report_numerics import default_numerics, main_series_samples, mean_pm  # noqa: E402
 from samples import parameters  # noqa: E402
 from params import Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
 
@@ -117,7 +117,7 @@ def agitation(every: pd.DataFrame) -> list[str]:
                              n=int(g.n.iloc[0]), seed=params["preparation"]["seed"], z0=p0.z.iloc[0], phi=p1.phi.iloc[0], z=p1.z.iloc[0]))
     if not rows:
         return ["missing (no type 2 sample with the default numerics compressed to its first pressure yet)"]
-    fmt = lambda x: f"{x.mean():.3f}" + (f" +- {x.std(ddof=1):.3f}" if len(x) > 1 else "")  # noqa: E731
+    fmt = lambda x: mean_pm(x, ".3f", ".3f")  # noqa: E731
     lines = [f"Type 2 samples from the main series' first pressure, every numerical setting at its default, any study: z at P = 0 "
              f"(after the aggregation at Phi_I) and Phi, z at P* = {first:g}; mean +- seeds' std. The paper (section III C 3, "
              "paper I): z at P = 0 above 3 for V0/V* = 100, near 2 for V0/V* about 0.1; the effect on z strongly reduced "

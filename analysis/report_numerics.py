@@ -180,6 +180,11 @@ def error_vs_time(df: pd.DataFrame, out: Path) -> list[str]:
     return lines + ["", "![error against run time](error_vs_time.png)"]
 
 
+def mean_pm(x: pd.Series, mean: str, spread: str) -> str:
+    """x's mean, and "+- its std" (ddof 1) where there are several values, in the format specs mean and spread."""
+    return f"{x.mean():{mean}}" + (f" +- {x.std(ddof=1):{spread}}" if len(x) > 1 else "")
+
+
 #: numerical settings that must be the defaults for a sample to enter the steps-against-N table
 DEFAULT_NUMERICS = ("dt_safety", "i_a", "cell_mass", "cell_damping", "tol_force", "tol_moment", "tol_stress", "tol_kinetic",
                     "check_interval", "e_t", "e_r", "quench_zeta", "quench_local_damping", "p_factor")
@@ -228,7 +233,7 @@ def steps_against_n(df: pd.DataFrame, p_top: float = 1.334) -> list[str]:
              f"({t.stages.iloc[0]} stages). Steps in millions, simulated time in T0 (mean +- seeds' std where there are several).", "",
              "| N | samples | loading steps [M] | loading time [T0] | steps per stage [M] | preparation steps [M] | preparation time [T0] |",
              "|---|---|---|---|---|---|---|"]
-    fmt = lambda x: f"{x.mean():.3g}" + (f" +- {x.std(ddof=1):.2g}" if len(x) > 1 else "")  # noqa: E731
+    fmt = lambda x: mean_pm(x, ".3g", ".2g")  # noqa: E731
     for n, h in t.groupby("n"):
         lines.append(f"| {n} | {len(h)} | {fmt(h.load_steps / 1e6)} | {fmt(h.load_t)} | {fmt(h.load_steps / h.stages / 1e6)} | "
                      f"{fmt(h.prep_steps / 1e6)} | {fmt(h.prep_t)} |")
@@ -374,7 +379,7 @@ def strain_jumps(df: pd.DataFrame, eq11: dict, out: Path | None = None, p_top: f
         rows.append(dict(n=n, sample=sample, strain=j.strain, share=j.largest_share, cv=j.cv, steps=j.steps))
     t = pd.DataFrame(rows)
     smooth = jumps.jerkiness(jumps.smooth_steps(ladder, **eq11))
-    fmt = lambda x: f"{x.mean():.2f}" + (f" +- {x.std(ddof=1):.2f}" if len(x) > 1 else "")  # noqa: E731
+    fmt = lambda x: mean_pm(x, ".2f", ".2f")  # noqa: E731
     lines = [f"Type 2 samples, mu_R/a = 0.005, every numerical setting at its default: the {t.steps.iloc[0]} loading steps from "
              f"P0* = {eq11['p0']:g} to {p_top:g}, each step's area strain d eps = ln(Phi_k+1 / Phi_k) (analysis/jumps.py). "
              "Mean +- seeds' std where there are several. The paper's Eq. 11 fit (Table III, with RR) on the same ladder is what "
