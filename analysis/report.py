@@ -165,21 +165,10 @@ def provenance(df: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-def unstarted_rows(results: Path) -> dict[str, tuple[int, list[str]]]:
-    """For each table under yade-scripts/tables (by its name, that of its study's folder): its number of rows and
-    those with no finished stage, none under way and none failed yet."""
-    out = {}
-    for table in sorted(numerics.TABLES.glob("*.table")):
-        rows = [r.description for r in numerics.check_table(table)]
-        out[table.stem] = (len(rows), [d for d in rows if not any((Path(results) / table.stem / d / f).is_file()
-                                                                  for f in ("summary.csv", "progress.json", "failure.json"))])
-    return out
-
-
 def not_started(results: Path) -> list[str]:
     """The rows of each table under yade-scripts/tables with no finished stage, none under way and none failed yet."""
-    lines = [f"- {stem} ({n - len(missing)} of {n} started): {', '.join(missing)}"
-             for stem, (n, missing) in unstarted_rows(results).items() if missing]
+    lines = [f"- {stem} ({n - len(missing)} of {n} started): {', '.join(r.description for r in missing)}"
+             for stem, (n, missing) in numerics.unstarted_rows(results).items() if missing]
     return lines or ["- none"]
 
 
@@ -188,7 +177,7 @@ def standing(every: pd.DataFrame, results: Path) -> str:
     those with some done or one under way (stages done / planned; "failed" with a failure.json), those another
     replaces (samples.superseded), and its table's rows not started.  The paper's series first, by name; the
     numerical studies (NUMERICS_STUDIES) by count of complete samples."""
-    unstarted = unstarted_rows(results)
+    unstarted = numerics.unstarted_rows(results)
     done_rows = dict(tuple(every.groupby("folder"))) if len(every) else {}
     folders = {Path(f) for f in done_rows} | {f.parent for pat in ("*/*/progress.json", "*/*/failure.json")
                                               for f in Path(results).glob(pat)}
@@ -206,7 +195,7 @@ def standing(every: pd.DataFrame, results: Path) -> str:
             else:
                 failed = ", failed" if (folder / "failure.json").is_file() else ""
                 going.append(f"{folder.name} ({n_done} / {planned if planned else '?'}{failed})")
-        missing = unstarted.get(study, (0, []))[1]
+        missing = [r.description for r in unstarted.get(study, (0, []))[1]]
         if not (done or going or replaced or missing):
             continue
         named = f": {', '.join(done)}" if done and study not in NUMERICS_STUDIES else ""

@@ -23,12 +23,13 @@ import pandas as pd  # noqa: E402
 import consolidation  # noqa: E402
 import jumps  # noqa: E402
 import plotting  # noqa: E402
-from samples import case_of, expected_stages, parameters, planned_stages, superseded  # noqa: E402
+from samples import case_of, expected_stages, parameters, planned_stages, superseded, twin  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "yade-scripts"))
 from params import ContactLaw, Loading  # noqa: E402  (plain Python: the parameters and their defaults)
-from table import check_table  # noqa: E402  (plain Python: the rows of a table)
+from table import Row, check_table  # noqa: E402  (plain Python: the rows of a table)
+from table import parameters as row_parameters  # noqa: E402
 
 TABLES = ROOT / "yade-scripts" / "tables"
 
@@ -287,9 +288,22 @@ def step_speed(done) -> tuple[float, int]:
     return sum(w for _, w, _ in theirs) / sum(s * n for s, _, n in theirs) / own, len(done)
 
 
-def work_left(df: pd.DataFrame, results: Path) -> list[str]:
+def unstarted_rows(results: Path, tables: Path = TABLES) -> dict[str, tuple[int, list[Row]]]:
+    """For each table under `tables` (by its name, that of its study's folder under `results`): its number of rows and
+    those with no finished stage, none under way and none failed yet."""
+    out = {}
+    for table in sorted(Path(tables).glob("*.table")):
+        rows = check_table(table)
+        out[table.stem] = (len(rows), [r for r in rows if not any((Path(results) / table.stem / r.description / f).is_file()
+                                                                  for f in ("summary.csv", "progress.json", "failure.json"))])
+    return out
+
+
+def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[str]:
     """The unfinished samples under `results` (fewer stages done than planned, samples.planned_stages; also those
-    with none done yet), each with an estimate of its steps and one-core wall time left: each stage left as the mean
+    with none done yet), then the rows of `tables` not started (unstarted_rows) whose program a sample already has
+    (samples.twin: the same parameters but for the seed), each with an estimate of its steps and one-core wall time
+    left: each stage left as the mean
     of the same stage (stage_key; a pressure within a sixteenth of a decade) in the first of its reference_samples'
     pools that has it (the samples used are listed), their simulated
     time scaled from their N to its by N^STEPS_EXPONENT and counted in steps of the sample's own time step (that of
@@ -298,25 +312,16 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
     stages both have done: a reference run on an older build or a busier machine counts at the sample's pace; 1 if
     none).  With the references' time step this is their stage's steps times (N / N_ref)^STEPS_EXPONENT and wall
     time times (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole.  A sample another replaces
-    (samples.superseded) is listed apart, with no work left counted."""
+    (samples.superseded) is listed apart, with no work left counted; so are the rows not started with no twin."""
     groups = dict(tuple(df.groupby("folder"))) if len(df) else {}
     planned = {str(p.parent): planned_stages(p.parent) for p in sorted(Path(results).glob("*/*/stages.json"))}  # each read once
     finished = [g for folder, g in groups.items() if folder in planned and len(g) >= len(planned[folder])
                 and default_numerics(parameters(folder))]
     keys = {id(f): [stage_key(st) for st in f.stage] for f in finished}  # each reference stage's key, once
-    lines = ["| study | sample | N | stages left | estimated from | its speed / the references' (stages) | steps left [M] | "
-             "wall time left, one core [h] | stages with no reference |", "|---|---|---|---|---|---|---|---|---|"]
-    total, replaced = 0.0, []
-    for folder, names in planned.items():
-        folder, g = Path(folder), groups.get(folder)
-        done = set() if g is None else set(g.stage)
-        left = [name for name in names if name not in done]
-        if not left:
-            continue
-        if (why := superseded(folder)) is not None:
-            replaced.append(f"- {folder.parent.name} / {folder.name} ({len(left)} of {len(names)} stages left): superseded, {why}")
-            continue
-        case = case_of(parameters(folder))
+
+    def estimate(case: dict, left: list[str], g: pd.DataFrame | None) -> tuple[float, float, int, set, float, int]:
+        """(steps, wall time [s], stages with no reference, references used, speed, stages the speed is measured on)
+        of the stages `left` of a sample of `case` whose stages done are g (None: none)."""
         n, pools = case["n"], reference_samples(case, finished)
 
         def refs(name):  # (sample, steps, wall time, N, simulated time) of the first pool's stages like `name`
@@ -344,16 +349,46 @@ def work_left(df: pd.DataFrame, results: Path) -> list[str]:
             est = [((r_t / dt) if dt else r_steps) * (n / r_n) ** STEPS_EXPONENT for _, r_steps, _, r_n, r_t in like]
             steps += np.mean(est)
             wall += np.mean([k * n * r_wall / (r_steps * r_n) for k, (_, r_steps, r_wall, r_n, _) in zip(est, like)]) / speed
-        refs_of = ", ".join(sorted(used)) or "none"
+        return steps, wall, unknown, used, speed, shared
+
+    lines = ["| study | sample | N | stages left | estimated from | its speed / the references' (stages) | steps left [M] | "
+             "wall time left, one core [h] | stages with no reference |", "|---|---|---|---|---|---|---|---|---|"]
+    total, total_unstarted, replaced, no_plan = 0.0, 0.0, [], []
+
+    def add(study: str, sample: str, case: dict, left: list[str], n_planned: int, g: pd.DataFrame | None) -> float:
+        """A row of the table for the stages `left` (of n_planned) of a sample: its wall time left [s]."""
+        steps, wall, unknown, used, speed, shared = estimate(case, left, g)
         pace = f"{speed:.2f} ({shared})" if shared else "none done: 1"
-        lines.append(f"| {folder.parent.name} | {folder.name} | {n} | {len(left)} of {len(names)} | {refs_of} | {pace} | {steps / 1e6:.1f} | "
-                     f"{wall / 3600:.1f} | {unknown} |")
-        total += wall
+        lines.append(f"| {study} | {sample} | {case['n']} | {len(left)} of {n_planned} | {', '.join(sorted(used)) or 'none'} | {pace} | "
+                     f"{steps / 1e6:.1f} | {wall / 3600:.1f} | {unknown} |")
+        return wall
+
+    for folder, names in planned.items():
+        folder, g = Path(folder), groups.get(folder)
+        left = [name for name in names if g is None or name not in set(g.stage)]
+        if not left:
+            continue
+        if (why := superseded(folder)) is not None:
+            replaced.append(f"- {folder.parent.name} / {folder.name} ({len(left)} of {len(names)} stages left): superseded, {why}")
+            continue
+        total += add(folder.parent.name, folder.name, case_of(parameters(folder)), left, len(names), g)
+    current = [f for f in planned if superseded(f) is None]  # the programs a row not started would run
+    for study, (_, rows) in unstarted_rows(results, tables).items():
+        for row in rows:
+            if (like := twin(row, current)) is None:
+                no_plan.append(f"{study} / {row.description}")
+                continue
+            names = planned_stages(like)
+            total_unstarted += add(study, f"{row.description} (not started; the program of {like.name})",
+                                   case_of(row_parameters(row)), names, len(names), None)
     apart = ["", "Not counted (another sample replaces them; their folders' superseded.txt):", "", *replaced] if replaced else []
+    if no_plan:
+        apart += ["", f"Not counted (not started, and no sample has their parameters but for the seed): {', '.join(no_plan)}."]
     if len(lines) == 2:
         return ["- none: every sample started has finished its program", *apart]
-    return lines + ["", f"In all about {total / 3600:.0f} hours of one core (stages with no reference not counted); the study runs two "
-                        "samples at a time, one per core.", *apart]
+    unstarted = f", {total_unstarted / 3600:.0f} of them for the rows not started" if total_unstarted else ""
+    return lines + ["", f"In all about {(total + total_unstarted) / 3600:.0f} hours of one core{unstarted} (stages with no "
+                        "reference not counted); the study runs two samples at a time, one per core.", *apart]
 
 
 def strain_jumps(df: pd.DataFrame, eq11: dict, out: Path | None = None, p_top: float = 1.334) -> list[str]:

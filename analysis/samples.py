@@ -15,6 +15,8 @@ import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "yade-scripts"))
 from params import Loading, Preparation  # noqa: E402  (plain Python: the preparation's parameters and their defaults)
+from table import Row, newer_parameters  # noqa: E402  (plain Python: a table's rows and their parameters)
+from table import parameters as row_parameters  # noqa: E402
 
 
 def case_of(params: dict) -> dict:
@@ -95,6 +97,21 @@ def planned_stages(folder) -> list[str] | None:
     """Names of the planned stages of the sample's program, in order (stages.json), or None."""
     p = Path(folder) / "stages.json"
     return [s["stage"] for s in json.loads(p.read_text())] if p.is_file() else None
+
+
+def twin(row: Row, folders) -> Path | None:
+    """The first of `folders` (sample folders with a parameters.json and a stages.json) whose sample is the table
+    row's but for its description and seed (a parameter added to the code since it ran counts at its default:
+    table.newer_parameters): a row not started yet will run its program, stage for stage.  None if there is none."""
+    mine = row_parameters(row)
+    for folder in map(Path, folders):
+        if not ((folder / "parameters.json").is_file() and (folder / "stages.json").is_file()):
+            continue
+        theirs = parameters(folder)
+        theirs = {**theirs, "description": row.description, "preparation": {**theirs["preparation"], "seed": row.prep.seed}}
+        if newer_parameters(theirs, mine, row) is not None:
+            return folder
+    return None
 
 
 def expected_stages(folder) -> int | None:

@@ -149,7 +149,9 @@ def test_the_work_left_is_the_reference_samples_stages_scaled_to_the_samples_siz
     """A finished reference of N = 100 (three stages), one with another time step (left out), a sample of N = 400 with
     its first stage done, half the reference's time step, twice as fast a step of a disk, and one stage no reference
     has, a type 1 sample not started, and a sample that another replaces (superseded.txt: not counted): the steps left are the reference's two stages times 2 4^STEPS_EXPONENT, their
-    wall time times 2 4^(1 + STEPS_EXPONENT) / 2 (the type 1 sample: no stage done, so its speed counts as 1)."""
+    wall time times 2 4^(1 + STEPS_EXPONENT) / 2 (the type 1 sample: no stage done, so its speed counts as 1).  Of a
+    table's rows not started, one is big but for its seed (not a-old's, whom a sample replaces, though it sorts first): big's four stages, at
+    the reference's time step and speed (none done); another has no twin and is listed as not counted."""
     law, names = ContactLaw(mur_over_a=0.005), ["prep-p0", "00-load-p0.01", "01-load-p0.01334"]
     cost = {"prep-p0": (1e5, 100.0), "00-load-p0.01": (1e6, 1000.0), "01-load-p0.01334": (2e6, 2000.0)}
 
@@ -167,19 +169,30 @@ def test_the_work_left_is_the_reference_samples_stages_scaled_to_the_samples_siz
     sample("big", Preparation(kind="type2", n=400, seed=3), names + ["02-load-p0.01778"], names[:1], k=2, k_wall=2, dt=0.5e-4)
     # (twice the steps, of half the time step, each of 4 times the disks, in 4 times the wall time: speed 2)
     sample("t1", Preparation(kind="type1", n=400, seed=4), names[1:], [])
-    sample("old", Preparation(kind="type2", n=400, seed=5), names, names[:1], k=2, k_wall=2, dt=0.5e-4)
-    (tmp_path / "series" / "old" / "superseded.txt").write_text("by big (local damping)\n")
-    lines = numerics.work_left(load_samples(tmp_path), tmp_path)
+    sample("a-old", Preparation(kind="type2", n=400, seed=5), names, names[:1], k=2, k_wall=2, dt=0.5e-4)
+    (tmp_path / "series" / "a-old" / "superseded.txt").write_text("by big (local damping)\n")
+    tables = tmp_path / "tables"
+    tables.mkdir()
+    (tables / "series.table").write_text("description kind n seed mur_over_a\nbig 'type2' 400 3 0.005\nbig2 'type2' 400 6 0.005\n"
+                                         "t1-800 'type1' 800 4 0.005\n")
+    lines = numerics.work_left(load_samples(tmp_path), tmp_path, tables)
     big = next(l for l in lines if l.startswith("| series | big |")).split(" | ")
     assert big[2:6] == ["400", "3 of 4", "ref", "2.00 (1)"] and big[8].rstrip(" |") == "1"
     assert float(big[6]) == round(2 * 3e6 * 4 ** numerics.STEPS_EXPONENT / 1e6, 1) == 12.9
     assert float(big[7]) == round(2 * 3000 * 4 ** (1 + numerics.STEPS_EXPONENT) / 2 / 3600, 1) == 7.1
     assert "| series | t1 | 400 | 2 of 2 | none | none done: 1 | 0.0 | 0.0 | 2 |" in lines
     assert not any(l.startswith(("| series | ref |", "| series | dt |")) for l in lines)  # finished
-    assert not any(l.startswith("| series | old |") for l in lines)  # superseded: listed apart, not counted
-    assert "- series / old (2 of 3 stages left): superseded, by big (local damping)" in lines
-    total = float(next(l for l in lines if l.startswith("In all about")).split()[3])
-    assert total == round(float(big[7]))  # big's hours only (t1 has no reference)
+    assert not any(l.startswith("| series | a-old |") for l in lines)  # superseded: listed apart, not counted
+    assert "- series / a-old (2 of 3 stages left): superseded, by big (local damping)" in lines
+    big2 = next(l for l in lines if l.startswith("| series | big2 (not started; the program of big) |")).split(" | ")
+    assert big2[2:6] == ["400", "4 of 4", "ref", "none done: 1"] and big2[8].rstrip(" |") == "1"
+    assert float(big2[6]) == round((1e5 + 3e6) * 4 ** numerics.STEPS_EXPONENT / 1e6, 1)
+    assert float(big2[7]) == round(3100 * 4 ** (1 + numerics.STEPS_EXPONENT) / 3600, 1)
+    assert "Not counted (not started, and no sample has their parameters but for the seed): series / t1-800." in lines
+    total = next(l for l in lines if l.startswith("In all about")).split()
+    hours = 2 * 3000 * 4 ** (1 + numerics.STEPS_EXPONENT) / 2 + 3100 * 4 ** (1 + numerics.STEPS_EXPONENT)  # t1: no reference
+    assert total[2:11] == ["about", f"{hours / 3600:.0f}", "hours", "of", "one", "core,",
+                           f"{3100 * 4 ** (1 + numerics.STEPS_EXPONENT) / 3600:.0f}", "of", "them"]
 
 
 def test_a_stage_the_samples_of_its_own_rr_lack_is_estimated_from_the_samples_of_any_rr(tmp_path):
@@ -202,7 +215,8 @@ def test_a_stage_the_samples_of_its_own_rr_lack_is_estimated_from_the_samples_of
     sample("short-large", 0.5, both[:1], both[:1], 1)
     sample("main", 0.005, both, both, 2)
     sample("large", 0.5, both, [], 3)
-    lines = numerics.work_left(load_samples(tmp_path), tmp_path)
+    (tmp_path / "tables").mkdir()
+    lines = numerics.work_left(load_samples(tmp_path), tmp_path, tmp_path / "tables")
     large = next(l for l in lines if l.startswith("| series | large |")).split(" | ")
     assert large[4] == "main, short-large" and float(large[6]) == 4.0 and large[8].rstrip(" |") == "0"
 

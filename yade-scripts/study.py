@@ -37,7 +37,6 @@ adhesion), compression positive; the summary also gives P* and P / K_N.
 from __future__ import annotations
 
 import csv
-import dataclasses
 import functools
 import hashlib
 import json
@@ -59,7 +58,7 @@ import preparation
 import restore
 import scene
 from params import pressure_ladder
-from table import Row
+from table import Row, newer_parameters, parameters
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -244,41 +243,6 @@ def plugin_build() -> str:
 def yade_version() -> str:
     import yade.config
     return str(yade.config.version)
-
-
-def parameters(row: Row) -> dict:
-    return dict(description=row.description, law=dataclasses.asdict(row.law), preparation=dataclasses.asdict(row.prep),
-                loading=dataclasses.asdict(row.loading))
-
-
-def newer_parameters(theirs: dict, mine: dict, row: Row) -> list[str] | None:
-    """Compare a folder's parameters.json with this row's parameters.
-
-    Returns the names this version has and the folder lacks, if every one of them is
-    at its default (a parameter added to the code since the run started, whose default
-    keeps the old behaviour); None if the parameters differ otherwise.
-    """
-    mine = json.loads(json.dumps(mine))
-    sections = dict(law=row.law, preparation=row.prep, loading=row.loading)
-    added = []
-    for key, value in mine.items():
-        if key not in sections:
-            if theirs.get(key) != value:
-                return None
-            continue
-        old = theirs.get(key, {})
-        defaults = {f.name: f.default for f in dataclasses.fields(sections[key])}
-        for name, v in value.items():
-            if name in old:
-                if old[name] != v:
-                    return None
-            elif defaults.get(name, dataclasses.MISSING) is not dataclasses.MISSING and json.loads(json.dumps(defaults[name])) == v:
-                added.append(f"{key}.{name}")
-            else:
-                return None
-        if set(old) - set(value):
-            return None
-    return None if set(theirs) - set(mine) else added
 
 
 def branch_mismatch(row: Row, source: Path) -> str | None:
