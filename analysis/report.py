@@ -499,9 +499,10 @@ def table_iii(df: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-def physics_sections(df: pd.DataFrame, out: Path, all_studies: pd.DataFrame) -> list[str]:
+def physics_sections(df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path) -> list[str]:
     """The sections that compare the samples with the paper (every study but the numerical ones; the agitation table
-    also takes the numerical studies' samples whose settings are all at their defaults, from all_studies).  A branch
+    also takes the numerical studies' samples whose settings are all at their defaults, from all_studies; the first
+    compressions rerun against I_a, results/one-step/).  A branch
     (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools samples."""
     every, df = df, df[df.source == ""]
     parts = ["## Table II: solid fraction at the lowest pressure", "",
@@ -513,6 +514,7 @@ def physics_sections(df: pd.DataFrame, out: Path, all_studies: pd.DataFrame) -> 
               "### Against the aggregation's agitation and the rolling resistance (Figs. 8-9)", "",
               f"![Phi and z by case]({fig8})" if (fig8 := cases.figure_cases(df, out)) else "missing (no type 2 sample yet)", "",
               *cases.agitation(all_studies), "",
+              *cases.first_compression_rate(results, out), "",
               "### Type 1 against type 2 (Fig. 6)", "", *cases.types(df, out), "",
               "### From a lower first pressure (Fig. 12)", "", *cases.low_first_pressure(df, eq11_of("mu_R/a=0.005"), out), "",
               "## Table III: fit of Eq. 11 (regimes II-III)", "",
@@ -597,7 +599,7 @@ def build(results: Path, out: Path) -> Path:
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:
-            parts += physics_sections(df, out, every)
+            parts += physics_sections(df, out, every, results)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
                   "## Consolidation against N (Fig. 5)", "",

@@ -18,7 +18,7 @@ import consolidation  # noqa: E402
 import plotting  # noqa: E402
 from report_numerics import default_numerics, main_series_samples, mean_pm  # noqa: E402
 from samples import parameters  # noqa: E402
-from params import Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
+from params import Loading, Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
 
 #: the paper's N of Figs. 8-9 (the main series' size)
 PAPER_N = 1400
@@ -128,6 +128,46 @@ def agitation(every: pd.DataFrame) -> list[str]:
     gels = pd.DataFrame(rows).drop_duplicates(["v0", "mur", "kr", "n", "seed"])
     for (mur, kr, n, v0), h in gels.groupby(["mur", "kr", "n", "v0"]):
         lines.append(f"| {mur:g} | {kr:g} | {n} | {v0:g} | {len(h)} | {fmt(h.z0)} | {fmt(h.phi)} | {fmt(h.z)} |")
+    return lines
+
+
+def first_compression_rate(results: Path, out: Path | None = None) -> list[str]:
+    """Section III C 3's point (3), slower compressions reduce the preconsolidation "especially when the very first
+    non-vanishing pressure value is imposed": the first compression (P = 0 -> the first pressure) of type 2 gels rerun
+    from their P = 0 states with several I_a (Eqs. 4-5: the cell's strain rate is at most I_a / T, T the inertial time
+    at the target pressure; yade-scripts/one_step.py, results/one-step/*/runs.csv of stage prep-p0 and setting i_a),
+    one row per gel and I_a: Phi after, the compression's duration, its largest strain rate over the limit (1: the
+    limit bound), the highest stress over P on the way; each gel's V0/V*, mu_R/a and N from its sample's
+    parameters.json.  With out, also the figure out/first_compression_rate.png (Phi after against I_a)."""
+    runs = [pd.read_csv(f) for f in sorted(Path(results).glob("one-step/*/runs.csv"))]
+    runs = [r for r in runs if len(r) and (r.stage == "prep-p0").all() and (r.setting == "i_a").all()]
+    if not runs:
+        return ["missing (no first compression rerun against I_a under results/one-step/ yet: make one-step)"]
+    lines = ["The first compression rerun from the gel's P = 0 state with other I_a (`make one-step`; the study's "
+             f"default {Loading().i_a:g}): Phi at the first pressure, the duration in inertial times T at that pressure, "
+             "the largest strain rate over its limit I_a / T (1: the limit bound) and the highest stress over P on the way.", "",
+             "| gel (sample) | V0/V* | mu_R/a | N | I_a | Phi after | duration [T] | largest strain rate / limit | highest stress / P | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    curves = []
+    for r in runs:
+        r = r.sort_values("value", ascending=False)
+        state = Path(str(r.state.iloc[0]))
+        params = parameters(Path(results, *state.parts[-4:-2]))  # state: results/<study>/<sample>/states/prep-p0.npz
+        v0, mur, n = params["preparation"]["v0_over_vstar"], params["law"]["mur_over_a"], params["preparation"]["n"]
+        for x in r.itertuples():
+            lines.append(f"| {state.parent.parent.name} | {v0:g} | {mur:g} | {n} | {x.value:g} | {x.phi:.4f} | {x.duration:.0f} | "
+                         f"{x.max_rate_over_limit:.2f} | {x.peak_stress_over_p:.1f} | {x.wall_time_s:.0f} |")
+        curves.append((f"{state.parent.parent.name} (V0/V* = {v0:g}, mu_R/a = {mur:g}, N = {n})", r.value.values, r.phi.values))
+    if out is not None:
+        fig, ax = plt.subplots(figsize=(5.5, 4))
+        for k, (label, i_a, phi) in enumerate(curves):
+            ax.semilogx(i_a, phi, "o-", color=f"C{k}", label=label)
+        ax.axvline(Loading().i_a, color="k", lw=0.5, ls=":")
+        ax.set_xlabel("I_a of the first compression")
+        ax.set_ylabel(f"Phi at P* = {Preparation(kind='type2').first_pressure:g}")
+        ax.legend(fontsize=7)
+        plotting.save(fig, Path(out) / "first_compression_rate.png")
+        lines += ["", "![Phi after the first compression against I_a](first_compression_rate.png)"]
     return lines
 
 

@@ -268,6 +268,35 @@ def test_the_agitation_table_counts_each_gel_once_at_its_own_size_with_the_defau
     assert cases.agitation(df[df["sample"] == "one"])[0].startswith("missing")
 
 
+def test_the_first_compressions_against_i_a_name_each_gels_agitation_and_size(tmp_path):
+    """Two gels' first compressions rerun with I_a 0.05 and 0.002 (runs.csv of one_step.py): one row per run, I_a in
+    decreasing order, each with its gel's V0/V* and N read from the sample's parameters.json; a cell_mass rerun of
+    the same state and an I_a rerun of a later stage are other experiments, left out."""
+    rr = ContactLaw(mur_over_a=0.005)
+    for name, prep in (("slow", Preparation(kind="type2", n=400, v0_over_vstar=0.095)), ("main", Preparation(kind="type2", n=300))):
+        write_sample(tmp_path / "special" / name, rr, prep, [summary_row("prep-p0", 0.0, 0.36, branch="prep")], {})
+
+    def runs(case, sample, stage, setting, values):
+        folder = tmp_path / "one-step" / case
+        folder.mkdir(parents=True)
+        pd.DataFrame([dict(state=f"results/special/{sample}/states/{stage}.npz", stage=stage, setting=setting, value=v, phi=phi,
+                           duration=d, max_rate_over_limit=rate, peak_stress_over_p=peak, wall_time_s=100.0)
+                      for v, phi, d, rate, peak in values]).to_csv(folder / "runs.csv", index=False)
+
+    runs("slow-prep-p0-i_a", "slow", "prep-p0", "i_a", [(0.002, 0.6016, 224.3, 1.0, 7.1), (0.05, 0.6206, 196.3, 0.063, 12.5)])
+    runs("main-prep-p0-i_a", "main", "prep-p0", "i_a", [(0.05, 0.5706, 150.0, 0.05, 9.0), (0.002, 0.5424, 209.8, 1.0, 5.2)])
+    runs("main-prep-p0-cell_mass", "main", "prep-p0", "cell_mass", [(10.0, 0.55, 500.0, 0.02, 4.0)])
+    runs("main-09-load-i_a", "main", "09-load-p0.1334", "i_a", [(0.01, 0.7, 10.0, 0.1, 1.1)])
+    lines = cases.first_compression_rate(tmp_path, tmp_path)
+    rows = [l for l in lines if l.startswith("| main |") or l.startswith("| slow |")]
+    assert rows == ["| main | 9.5 | 0.005 | 300 | 0.05 | 0.5706 | 150 | 0.05 | 9.0 | 100 |",
+                    "| main | 9.5 | 0.005 | 300 | 0.002 | 0.5424 | 210 | 1.00 | 5.2 | 100 |",
+                    "| slow | 0.095 | 0.005 | 400 | 0.05 | 0.6206 | 196 | 0.06 | 12.5 | 100 |",
+                    "| slow | 0.095 | 0.005 | 400 | 0.002 | 0.6016 | 224 | 1.00 | 7.1 | 100 |"]
+    assert (tmp_path / "first_compression_rate.png").is_file()
+    assert cases.first_compression_rate(tmp_path / "none")[0].startswith("missing")
+
+
 def test_fig_12_measures_a_low_first_pressure_sample_against_eq9_extrapolated(tmp_path):
     """A sample loaded from P* = 0.002 on Eq. 9 (Table III's RR parameters) but 0.004 above it at 0.00475, and one
     state beyond P0* far from it (not counted): its largest distance is 0.004, over the states up to P0*."""
