@@ -134,20 +134,22 @@ def agitation(every: pd.DataFrame) -> list[str]:
 def first_compression_rate(results: Path, out: Path | None = None) -> list[str]:
     """Section III C 3's point (3), slower compressions reduce the preconsolidation "especially when the very first
     non-vanishing pressure value is imposed": the first compression (P = 0 -> the first pressure) of type 2 gels rerun
-    from their P = 0 states with several I_a (Eqs. 4-5: the cell's strain rate is at most I_a / T, T the inertial time
-    at the target pressure; yade-scripts/one_step.py, results/one-step/*/runs.csv of stage prep-p0 and setting i_a),
+    from their P = 0 states with several I_a (Eqs. 4-5: the cell's strain rate is at most I_a / T, T the inertial time,
+    T0 with adhesion; yade-scripts/one_step.py, results/one-step/*/runs.csv of stage prep-p0 and setting i_a),
     one row per gel and I_a: Phi after, the compression's duration, its largest strain rate over the limit (1: the
-    limit bound), the highest stress over P on the way; each gel's V0/V*, mu_R/a and N from its sample's
+    limit bound) and times T (the largest inertial number I reached), the highest stress over P on the way; each gel's V0/V*, mu_R/a and N from its sample's
     parameters.json.  With out, also the figure out/first_compression_rate.png (Phi after against I_a)."""
     runs = [pd.read_csv(f) for f in sorted(Path(results).glob("one-step/*/runs.csv"))]
     runs = [r for r in runs if len(r) and (r.stage == "prep-p0").all() and (r.setting == "i_a").all()]
     if not runs:
         return ["missing (no first compression rerun against I_a under results/one-step/ yet: make one-step)"]
     lines = ["The first compression rerun from the gel's P = 0 state with other I_a (`make one-step`; the study's "
-             f"default {Loading().i_a:g}): Phi at the first pressure, the duration in inertial times T at that pressure, "
-             "the largest strain rate over its limit I_a / T (1: the limit bound) and the highest stress over P on the way.", "",
-             "| gel (sample) | V0/V* | mu_R/a | N | I_a | Phi after | duration [T] | largest strain rate / limit | highest stress / P | wall [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             f"default {Loading().i_a:g}): Phi at the first pressure, the duration in inertial times T (T0 with adhesion), "
+             "the largest strain rate over its limit I_a / T (1: the limit bound) and times T (the largest inertial number "
+             "reached: below it, the limit does not bind), the highest stress over P on the way.", "",
+             "| gel (sample) | V0/V* | mu_R/a | N | I_a | Phi after | duration [T] | largest strain rate / limit | largest I | "
+             "highest stress / P | wall [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     curves = []
     for r in runs:
         r = r.sort_values("value", ascending=False)
@@ -156,7 +158,7 @@ def first_compression_rate(results: Path, out: Path | None = None) -> list[str]:
         v0, mur, n = params["preparation"]["v0_over_vstar"], params["law"]["mur_over_a"], params["preparation"]["n"]
         for x in r.itertuples():
             lines.append(f"| {state.parent.parent.name} | {v0:g} | {mur:g} | {n} | {x.value:g} | {x.phi:.4f} | {x.duration:.0f} | "
-                         f"{x.max_rate_over_limit:.2f} | {x.peak_stress_over_p:.1f} | {x.wall_time_s:.0f} |")
+                         f"{x.max_rate_over_limit:.2f} | {x.max_rate_over_limit * x.value:.2g} | {x.peak_stress_over_p:.1f} | {x.wall_time_s:.0f} |")
         curves.append((f"{state.parent.parent.name} (V0/V* = {v0:g}, mu_R/a = {mur:g}, N = {n})", r.value.values, r.phi.values))
     if out is not None:
         fig, ax = plt.subplots(figsize=(5.5, 4))
@@ -165,7 +167,7 @@ def first_compression_rate(results: Path, out: Path | None = None) -> list[str]:
         ax.axvline(Loading().i_a, color="k", lw=0.5, ls=":")
         ax.set_xlabel("I_a of the first compression")
         ax.set_ylabel(f"Phi at P* = {Preparation(kind='type2').first_pressure:g}")
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="lower right")
         plotting.save(fig, Path(out) / "first_compression_rate.png")
         lines += ["", "![Phi after the first compression against I_a](first_compression_rate.png)"]
     return lines

@@ -289,10 +289,10 @@ def test_the_first_compressions_against_i_a_name_each_gels_agitation_and_size(tm
     runs("main-09-load-i_a", "main", "09-load-p0.1334", "i_a", [(0.01, 0.7, 10.0, 0.1, 1.1)])
     lines = cases.first_compression_rate(tmp_path, tmp_path)
     rows = [l for l in lines if l.startswith("| main |") or l.startswith("| slow |")]
-    assert rows == ["| main | 9.5 | 0.005 | 300 | 0.05 | 0.5706 | 150 | 0.05 | 9.0 | 100 |",
-                    "| main | 9.5 | 0.005 | 300 | 0.002 | 0.5424 | 210 | 1.00 | 5.2 | 100 |",
-                    "| slow | 0.095 | 0.005 | 400 | 0.05 | 0.6206 | 196 | 0.06 | 12.5 | 100 |",
-                    "| slow | 0.095 | 0.005 | 400 | 0.002 | 0.6016 | 224 | 1.00 | 7.1 | 100 |"]
+    assert rows == ["| main | 9.5 | 0.005 | 300 | 0.05 | 0.5706 | 150 | 0.05 | 0.0025 | 9.0 | 100 |",
+                    "| main | 9.5 | 0.005 | 300 | 0.002 | 0.5424 | 210 | 1.00 | 0.002 | 5.2 | 100 |",
+                    "| slow | 0.095 | 0.005 | 400 | 0.05 | 0.6206 | 196 | 0.06 | 0.0032 | 12.5 | 100 |",
+                    "| slow | 0.095 | 0.005 | 400 | 0.002 | 0.6016 | 224 | 1.00 | 0.002 | 7.1 | 100 |"]
     assert (tmp_path / "first_compression_rate.png").is_file()
     assert cases.first_compression_rate(tmp_path / "none")[0].startswith("missing")
 
