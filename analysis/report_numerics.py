@@ -303,15 +303,14 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
     """The unfinished samples under `results` (fewer stages done than planned, samples.planned_stages; also those
     with none done yet), then the rows of `tables` not started (unstarted_rows) whose program a sample already has
     (samples.twin: the same parameters but for the seed), each with an estimate of its steps and one-core wall time
-    left: each stage left as the mean
-    of the same stage (stage_key; a pressure within a sixteenth of a decade) in the first of its reference_samples'
-    pools that has it (the samples used are listed), their simulated
-    time scaled from their N to its by N^STEPS_EXPONENT and counted in steps of the sample's own time step (that of
-    its stages done, the references' if none: a large K_R takes a shorter one), each step at the cost of a
-    reference's step of one disk times N, over the sample's own speed against the references' (step_speed, on the
-    stages both have done: a reference run on an older build or a busier machine counts at the sample's pace; 1 if
-    none).  With the references' time step this is their stage's steps times (N / N_ref)^STEPS_EXPONENT and wall
-    time times (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole.  A sample another replaces
+    left.  Each stage left is the mean of the same stage (stage_key; a pressure within a sixteenth of a decade) in
+    the first of its reference_samples' pools that has it (the samples used are listed): their simulated time scaled
+    from their N to its by N^STEPS_EXPONENT and counted in steps of the sample's own time step (that of its stages
+    done, the references' if none: a large K_R takes a shorter one), each step at the cost of a reference's step of
+    one disk times N, over the sample's own speed against the references' (step_speed, on the stages both have
+    done: a reference run on an older build or a busier machine counts at the sample's pace; 1 if none).  With the
+    references' time step this is their stage's steps times (N / N_ref)^STEPS_EXPONENT and wall time times
+    (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole.  A sample another replaces
     (samples.superseded) is listed apart, with no work left counted; so are the rows not started with no twin."""
     groups = dict(tuple(df.groupby("folder"))) if len(df) else {}
     planned = {str(p.parent): planned_stages(p.parent) for p in sorted(Path(results).glob("*/*/stages.json"))}  # each read once
