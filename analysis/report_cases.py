@@ -135,10 +135,11 @@ def first_compression_rate(results: Path, out: Path | None = None) -> list[str]:
     """Section III C 3's point (3), slower compressions reduce the preconsolidation "especially when the very first
     non-vanishing pressure value is imposed": the first compression (P = 0 -> the first pressure) of type 2 gels rerun
     from their P = 0 states with several I_a (Eqs. 4-5: the cell's strain rate is at most I_a / T, T the inertial time,
-    T0 with adhesion; yade-scripts/one_step.py, results/one-step/*/runs.csv of stage prep-p0 and setting i_a),
-    one row per gel and I_a: Phi after, the compression's duration, its largest strain rate over the limit (1: the
-    limit bound) and times T (the largest inertial number I reached), the highest stress over P on the way; each gel's V0/V*, mu_R/a and N from its sample's
-    parameters.json.  With out, also the figure out/first_compression_rate.png (Phi after against I_a)."""
+    T0 with adhesion; yade-scripts/one_step.py, results/one-step/*/runs.csv of stage prep-p0 and setting i_a), one
+    row per gel and I_a: Phi after, the compression's duration, its largest strain rate over the limit (1: the limit
+    bound) and times T (the largest inertial number I reached), the highest stress over P on the way; each gel's
+    V0/V*, mu_R/a and N from its sample's parameters.json.  With out, also the figure
+    out/first_compression_rate.png (Phi after against I_a)."""
     runs = [pd.read_csv(f) for f in sorted(Path(results).glob("one-step/*/runs.csv"))]
     runs = [r for r in runs if len(r) and (r.stage == "prep-p0").all() and (r.setting == "i_a").all()]
     if not runs:
