@@ -364,7 +364,8 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
 
     for folder, names in planned.items():
         folder, g = Path(folder), groups.get(folder)
-        left = [name for name in names if g is None or name not in set(g.stage)]
+        done = set() if g is None else set(g.stage)
+        left = [name for name in names if name not in done]
         if not left:
             continue
         if (why := superseded(folder)) is not None:
