@@ -40,6 +40,7 @@ import report_elastic as elastic  # noqa: E402
 import report_geometry as geometry  # noqa: E402
 import report_numerics as numerics  # noqa: E402
 import report_structure as structure  # noqa: E402
+import report_work as work  # noqa: E402
 import state as state_file  # noqa: E402
 from samples import expected_stages, in_file_name, load_samples, superseded  # noqa: E402
 
@@ -168,7 +169,7 @@ def provenance(df: pd.DataFrame) -> str:
 def not_started(results: Path) -> list[str]:
     """The rows of each table under yade-scripts/tables with no finished stage, none under way and none failed yet."""
     lines = [f"- {stem} ({n - len(missing)} of {n} started): {', '.join(r.description for r in missing)}"
-             for stem, (n, missing) in numerics.unstarted_rows(results).items() if missing]
+             for stem, (n, missing) in work.unstarted_rows(results).items() if missing]
     return lines or ["- none"]
 
 
@@ -177,7 +178,7 @@ def standing(every: pd.DataFrame, results: Path) -> str:
     those with some done or one under way (stages done / planned; "failed" with a failure.json), those another
     replaces (samples.superseded), and its table's rows not started.  The paper's series first, by name; the
     numerical studies (NUMERICS_STUDIES) by count of complete samples."""
-    unstarted = numerics.unstarted_rows(results)
+    unstarted = work.unstarted_rows(results)
     done_rows = dict(tuple(every.groupby("folder"))) if len(every) else {}
     folders = {Path(f) for f in done_rows} | {f.parent for pat in ("*/*/progress.json", "*/*/failure.json")
                                               for f in Path(results).glob(pat)}
@@ -595,7 +596,7 @@ def build(results: Path, out: Path) -> Path:
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",
                   *in_progress(results), "",
                   "Stages that failed (the sample stopped there; its earlier states stand):", "", *failures(results), "",
-                  "Work left (an estimate from the finished samples' stages):", "", *numerics.work_left(every, results), ""]
+                  "Work left (an estimate from the finished samples' stages):", "", *work.work_left(every, results), ""]
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:

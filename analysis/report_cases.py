@@ -16,8 +16,8 @@ import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
-from report_numerics import default_numerics, main_series_samples, mean_pm  # noqa: E402
-from samples import parameters  # noqa: E402
+from report_numerics import mean_pm  # noqa: E402
+from samples import default_numerics, main_series_samples, parameters  # noqa: E402
 from params import Loading, Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
 
 #: the paper's N of Figs. 8-9 (the main series' size)
@@ -34,7 +34,7 @@ def draw_cycle(ax, g: pd.DataFrame, y: str, colour, label: str | None) -> None:
 
 
 def figure_against_n(every: pd.DataFrame, eq11: dict, out: Path) -> str | None:
-    """Fig. 5: Phi against P* of report_numerics.main_series_samples, a colour per N, with the paper's Eq. 11 fit (eq11:
+    """Fig. 5: Phi against P* of samples.main_series_samples, a colour per N, with the paper's Eq. 11 fit (eq11:
     consolidation.eq11's keywords)."""
     picked = [(int(g.n.iloc[0]), s, g[g.p_star > 0]) for s, g in main_series_samples(every) if (g.p_star > 0).any()]
     if not picked:
@@ -98,7 +98,7 @@ def figure_cases(df: pd.DataFrame, out: Path) -> str | None:
 
 def agitation(every: pd.DataFrame) -> list[str]:
     """Section III C 3 (Figs. 8-9) in numbers: every type 2 sample loaded from the main series' first pressure with
-    every numerical setting at its default (report_numerics.default_numerics), of any N and study, grouped by V0/V*,
+    every numerical setting at its default (samples.default_numerics), of any N and study, grouped by V0/V*,
     RR and N: z at P = 0 (stage prep-p0), Phi and z at the first pressure (its first loading stage); mean +- the
     seeds' std.  A gel counts once (the same V0/V*, RR, N and seed: reruns of its compression, as quench-zeta's, are
     left out after the first, in study and sample order).  Rows of N = 400 set the V0/V* = 0.095 sample (too slow to

@@ -1,4 +1,4 @@
-"""The runs under results/: one folder per table row (yade-scripts/study.py writes them).
+"""The runs under results/: one folder per table row of yade-scripts/tables/ (yade-scripts/study.py writes them).
 
 Each sample folder holds parameters.json, summary.csv (one row per finished stage)
 and states/<stage>.npz; a branch (Loading.branch_of) holds only the stages it does
@@ -14,9 +14,12 @@ from pathlib import Path
 import pandas as pd
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "yade-scripts"))
-from params import Loading, Preparation  # noqa: E402  (plain Python: the preparation's parameters and their defaults)
+from params import ContactLaw, Loading, Preparation  # noqa: E402  (plain Python: the parameters and their defaults)
 from table import Row, newer_parameters  # noqa: E402  (plain Python: a table's rows and their parameters)
 from table import parameters as row_parameters  # noqa: E402
+
+#: the study's parameter tables, one per folder of results/
+TABLES = Path(__file__).resolve().parents[1] / "yade-scripts" / "tables"
 
 
 def case_of(params: dict) -> dict:
@@ -118,3 +121,32 @@ def expected_stages(folder) -> int | None:
     """Number of planned stages of the sample's program (stages.json), or None."""
     names = planned_stages(folder)
     return None if names is None else len(names)
+
+
+#: numerical settings that must be at their defaults for a sample to be pooled with the main series (steps against N,
+#: Fig. 5, the agitation table) or to serve as a reference of the work left (report_work)
+DEFAULT_NUMERICS = ("dt_safety", "i_a", "cell_mass", "cell_damping", "tol_force", "tol_moment", "tol_stress", "tol_kinetic",
+                    "check_interval", "e_t", "e_r", "quench_zeta", "quench_local_damping", "p_factor")
+
+
+def default_numerics(params: dict, free: tuple = ()) -> bool:
+    """Whether a sample's parameters (parameters.json) have kappa at the paper's value and every numerical setting
+    (DEFAULT_NUMERICS) at its default but those in `free`; a setting added since the sample ran is at its default
+    (study.py accepts it only there)."""
+    loading0 = Loading()
+    return (params["law"]["kappa"] == ContactLaw().kappa
+            and all(params["loading"].get(k, getattr(loading0, k)) == getattr(loading0, k) for k in DEFAULT_NUMERICS if k not in free))
+
+
+def main_series_numerics(params: dict, free: tuple = ()) -> bool:
+    """Whether a sample's parameters (parameters.json) are the main series' for type 2 with RR: mu_R/a = 0.005, the
+    main series' preparation (samples.case_of's main_prep: V0/V*, first pressure), default_numerics(params, free)."""
+    return (params["preparation"]["kind"] == "type2" and params["law"]["mur_over_a"] == 0.005 and case_of(params)["main_prep"]
+            and default_numerics(params, free))
+
+
+def main_series_samples(df: pd.DataFrame) -> list[tuple[str, pd.DataFrame]]:
+    """(sample, its stage rows) of every type 2 sample with the main series' RR and numerics (main_series_numerics), in
+    study and sample order; branches left out (Loading.branch_of: their loading is their source's)."""
+    sel = df[(df.kind == "type2") & (df.mur_over_a == 0.005) & (df.source == "")] if len(df) else df
+    return [(sample, g) for (_, sample), g in sel.groupby(["study", "sample"]) if main_series_numerics(parameters(g.folder.iloc[0]))] if len(sel) else []
