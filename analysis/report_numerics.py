@@ -1,6 +1,7 @@
-"""The report's sections on numerics (issue 6): error against run time, the stiff and extreme cases, the cell's
-dynamics in direct compressions, the quench's damping ratio, and single loading steps rerun with several values of a
-setting.
+"""The report's sections on numerics (issue 6): error against run time, the steps to equilibrium and the strain jumps
+against N, the first compression against N and the cell's mass, the stiff and extreme cases, the cell's dynamics in
+direct compressions, the quench's damping ratio, stages and single loading steps rerun with another value of a
+setting.  (The work left: report_work.)
 
 The studies of tables (results/error-vs-time/, results/extremes/, results/cell-dynamics/, results/quench-zeta/) list the rows that have
 not run as missing; the one-step experiments (results/one-step/, yade-scripts/one_step.py) show what exists.
