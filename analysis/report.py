@@ -596,7 +596,9 @@ def build(results: Path, out: Path) -> Path:
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",
                   *in_progress(results), "",
                   "Stages that failed (the sample stopped there; its earlier states stand):", "", *failures(results), "",
-                  "Work left (an estimate from the finished samples' stages):", "", *work.work_left(every, results), ""]
+                  "Work left (an estimate from the finished samples' stages):", "", *work.work_left(every, results), "",
+                  "## Equilibrium of the saved states, recomputed from their files (section II D 1)", "",
+                  *numerics.saved_equilibrium(every), ""]
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:

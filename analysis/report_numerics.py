@@ -1,7 +1,7 @@
-"""The report's sections on numerics (issue 6): error against run time, the steps to equilibrium and the strain jumps
-against N, the first compression against N and the cell's mass, the stiff and extreme cases, the cell's dynamics in
-direct compressions, the quench's damping ratio, stages and single loading steps rerun with another value of a
-setting.  (The work left: report_work.)
+"""The report's sections on numerics (issue 6): the saved states' equilibrium recomputed from their files, error
+against run time, the steps to equilibrium and the strain jumps against N, the first compression against N and the
+cell's mass, the stiff and extreme cases, the cell's dynamics in direct compressions, the quench's damping ratio,
+stages and single loading steps rerun with another value of a setting.  (The work left: report_work.)
 
 The studies of tables (results/error-vs-time/, results/extremes/, results/cell-dynamics/, results/quench-zeta/) list the rows that have
 not run as missing; the one-step experiments (results/one-step/, yade-scripts/one_step.py) show what exists.
@@ -20,9 +20,11 @@ import matplotlib.ticker as ticker  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+import balance  # noqa: E402
 import consolidation  # noqa: E402
 import jumps  # noqa: E402
 import plotting  # noqa: E402
+import state as state_file  # noqa: E402
 from samples import TABLES, expected_stages, main_series_numerics, main_series_samples, parameters  # noqa: E402
 from params import Loading  # noqa: E402  (plain Python, on the path that samples sets: the parameters and their defaults)
 from table import check_table  # noqa: E402  (plain Python: the rows of a table)
@@ -431,6 +433,57 @@ def reruns_by_sample(t: pd.DataFrame, default: float) -> list[str]:
         diffs = [f"{by_mass.phi[m] - by_mass.phi[default]:+.4f}" if m in by_mass.index and default in by_mass.index else "-" for m in others]
         lines.append(f"| {n} | {seed} | " + " | ".join(cells + diffs) + " |")
     return lines
+
+
+def ratio_cell(x: float) -> str:
+    """A residual over its tolerance, 3 digits, never rounded up to 1 from below."""
+    s = f"{x:.3g}"
+    return f"{x:.6f}" if x < 1 <= float(s) else s
+
+
+def saved_equilibrium(df: pd.DataFrame) -> list[str]:
+    """Section II D 1's four criteria recomputed from each stage's state file alone (balance.ratios: net forces and
+    moments from the exported contacts, the stress of Eq. 2 from their branch vectors, the kinetic energy from the
+    disks' radii and velocities), per study with state files: the largest residual over its tolerance among the
+    states the run's check found equilibrated (all below 1: the files show it), how many reach 1, and the largest
+    difference from the residuals the run recorded (summary.csv: what YADE measured), over the tolerance; the stages
+    not equilibrated, by name, and the files with no record of their run (meta), which cannot be checked."""
+    lines = ["| study | state files | equilibrated (the run's check) | largest residual / tolerance, recomputed: force, moment, "
+             "stress, kinetic | recomputed >= 1 | largest difference from the run's record / tolerance | not checked: not equilibrated (or no record of the run) |",
+             "|---|---|---|---|---|---|---|"]
+    without = []
+    for study, g in (df.groupby("study", sort=False) if len(df) else ()):
+        files = [(r, path) for r in g.itertuples() if (path := Path(r.folder) / "states" / f"{r.stage}.npz").is_file()]
+        if not files:
+            without.append(study)
+            continue
+        worst, above, differ, checked, others = dict.fromkeys(balance.CRITERIA, 0.0), 0, 0.0, 0, {}
+        for r, path in files:
+            s = state_file.load(path) if r.equilibrated is True else None
+            if s is None or "stage" not in s.meta or "loading" not in s.meta:  # study.py records both
+                name = r.stage if s is None else "no record of its run, not checked"
+                others[name] = others.get(name, 0) + 1
+                continue
+            stage, loading = s.meta["stage"], s.meta["loading"]
+            res, q = balance.residuals(s, stage["pressure"], stage["f0"]), balance.ratios(s)
+            worst = {k: max(worst[k], q[k]) for k in balance.CRITERIA}
+            above += max(q.values()) >= 1
+            differ = max(differ, *(abs(res[k] - getattr(r, f"res_{k}")) / (loading[f"tol_{k}"] * res["f1"]) for k in balance.CRITERIA))
+            checked += 1
+        flagged = sum(r.equilibrated is True for r, _ in files)
+        lines.append(f"| {study} | {len(files)} | {flagged} | " + (", ".join(ratio_cell(worst[k]) for k in balance.CRITERIA) if checked else "-")
+                     + f" | {above if checked else '-'} | {f'{differ:.1e}' if checked else '-'} | "
+                     + (", ".join(f"{name} ({k})" for name, k in sorted(others.items())) or "none") + " |")
+    if len(lines) == 2:
+        return ["missing (no state file yet)"]
+    return lines + ["", "Recomputed in numpy from the files, without YADE: F1 = max(F0, P a), tolerances the sample's (the paper's: "
+                    "1e-5 for force, moment and stress, 5e-8 for the kinetic energy per grain). Two stages of the type 2 "
+                    "preparation end without equilibrium by design: prep-aggregated, the gel at the end of its free aggregation in a fixed cell "
+                    "(no equilibrium check), and prep-p0, the gel under pressure control at P = 0, which creeps and ends at "
+                    "Loading.p0_time unless equilibrated before (the paper sets this intermediate state aside, section II C; "
+                    "the first compression starts from it); any other stage that does not reach equilibrium stops its sample "
+                    "(\"Stages that failed\")."
+                    + (f" Studies whose state files are not committed: {', '.join(without)}." if without else "")]
 
 
 def extremes(df: pd.DataFrame, results: Path) -> list[str]:

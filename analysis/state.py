@@ -14,6 +14,8 @@ import numpy as np
 FIELDS = ("cell", "out_of_plane", "pos", "vel", "radius", "spin", "force", "moment", "ids", "branch", "normal", "gap",
           "fn_elastic", "fn_adhesive", "fn_viscous", "ft", "rolling_moment", "sliding", "rolling", "contact",
           "ft_viscous", "rolling_viscous")
+#: fields that files written before they existed lack (yade-scripts/export.py)
+OPTIONAL = ("image", "vel_fluctuation", "gap_rate")
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,6 @@ def load(path) -> State:
         missing = [f for f in FIELDS if f not in z.files]
         if missing:
             raise ValueError(f"{path} is not a state file: missing {', '.join(missing)}")
-        arrays = {f: z[f] for f in FIELDS}
+        arrays = {f: z[f] for f in FIELDS + OPTIONAL if f in z.files}
         meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
     return State(arrays, meta)

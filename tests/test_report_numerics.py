@@ -1,4 +1,5 @@
-"""The error-against-cost table on hand-built samples whose deviations and scatter are known."""
+"""The report's numerics sections on hand-built samples whose deviations, scatter and residuals are known."""
+import dataclasses
 import json
 import math
 
@@ -8,6 +9,7 @@ import pandas as pd
 import report_numerics as numerics
 from params import ContactLaw, Loading, Preparation
 from samples import load_samples
+from synthetic import lattice_state, save
 from test_report_structure import summary_row, write_sample
 
 LADDER = [0.01 * 10 ** (k / 8) for k in range(18)]  # P* = 0.01 to 1.334, as the error-vs-time rows load
@@ -193,3 +195,23 @@ def test_stages_rerun_with_a_setting_changed_show_their_ratios_differences_and_t
     assert "| all 2 | | 400 / 200 | 2.00 | 40 / 23 | 1.74 |" in text
     assert text.count("Sample t2RR-p0.002") == 1
     assert numerics.stage_variants(tmp_path / "none") == ["No stage rerun with a setting changed yet (yade-scripts/stage_speed.py --variant)."]
+
+
+def test_the_saved_states_equilibrium_is_recomputed_from_their_files(tmp_path):
+    """Three stages of a sample whose lattice state has sigma = 1 (unit normal forces, unit spacing): at P* = 1 it is
+    equilibrated as recorded; at P* = 1.334 the run's record says equilibrated but the file shows a stress residual of
+    0.334 (0.334 / (1e-5 F1), F1 = 1.334, over the tolerance): counted as reaching 1, with its difference from the
+    record; prep-p0, not equilibrated, is listed by name."""
+    loading = dataclasses.asdict(Loading())
+    rows = [dict(summary_row("prep-p0", 0.0, 0.5), equilibrated=False), summary_row("00-load-p1", 1.0, 0.785),
+            summary_row("01-load-p1.334", 1.334, 0.785)]
+    folder = tmp_path / "series" / "t2RR"
+    write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2"), rows, {})
+    for r in rows:
+        save(lattice_state(), folder / "states" / f"{r['stage']}.npz", dict(stage=dict(pressure=r["pressure"], f0=1.0), loading=loading))
+    lines = numerics.saved_equilibrium(load_samples(tmp_path))
+    row = cells(next(l for l in lines if l.startswith("| series |")))
+    stress = 0.334 / (1e-5 * 1.334)
+    assert row[1:4] == ["3", "2", f"0, 0, {stress:.3g}, 0"]
+    assert row[4:] == ["1", f"{stress:.1e}", "prep-p0 (1)"]
+    assert numerics.saved_equilibrium(pd.DataFrame()) == ["missing (no state file yet)"]
