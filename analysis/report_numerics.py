@@ -446,18 +446,20 @@ def saved_equilibrium(df: pd.DataFrame) -> list[str]:
     moments from the exported contacts, the stress of Eq. 2 from their branch vectors, the kinetic energy from the
     disks' radii and velocities), per study with state files: the largest residual over its tolerance among the
     states the run's check found equilibrated (all below 1: the files show it), how many reach 1, and the largest
-    difference from the residuals the run recorded (summary.csv: what YADE measured), over the tolerance; the stages
+    difference from the residuals the run recorded (summary.csv: what YADE measured), over the tolerance; the shear
+    stress |sigma_12| / P the checked states carry (under P > 0), which no criterion bounds; the stages
     not equilibrated, by name, and the files with no record of their run (meta), which cannot be checked."""
     lines = ["| study | state files | equilibrated (the run's check) | largest residual / tolerance, recomputed: force, moment, "
-             "stress, kinetic | recomputed >= 1 | largest difference from the run's record / tolerance | not checked: not equilibrated (or no record of the run) |",
-             "|---|---|---|---|---|---|---|"]
+             "stress, kinetic | recomputed >= 1 | largest difference from the run's record / tolerance | shear stress |sigma_12| / P: median, "
+             "largest | not checked: not equilibrated (or no record of the run) |",
+             "|---|---|---|---|---|---|---|---|"]
     without = []
     for study, g in (df.groupby("study", sort=False) if len(df) else ()):
         files = [(r, path) for r in g.itertuples() if (path := Path(r.folder) / "states" / f"{r.stage}.npz").is_file()]
         if not files:
             without.append(study)
             continue
-        worst, above, differ, checked, others = dict.fromkeys(balance.CRITERIA, 0.0), 0, 0.0, 0, {}
+        worst, above, differ, checked, shear, others = dict.fromkeys(balance.CRITERIA, 0.0), 0, 0.0, 0, [], {}
         for r, path in files:
             s = state_file.load(path) if r.equilibrated is True else None
             if s is None or "stage" not in s.meta or "loading" not in s.meta:  # study.py records both
@@ -470,9 +472,12 @@ def saved_equilibrium(df: pd.DataFrame) -> list[str]:
             above += max(q.values()) >= 1
             differ = max(differ, *(abs(res[k] - getattr(r, f"res_{k}")) / (loading[f"tol_{k}"] * res["f1"]) for k in balance.CRITERIA))
             checked += 1
+            if stage["pressure"] > 0:
+                shear.append(abs(balance.stress_tensor(s)[0, 1]) / stage["pressure"])
         flagged = sum(r.equilibrated is True for r, _ in files)
         lines.append(f"| {study} | {len(files)} | {flagged} | " + (", ".join(ratio_cell(worst[k]) for k in balance.CRITERIA) if checked else "-")
                      + f" | {above if checked else '-'} | {f'{differ:.1e}' if checked else '-'} | "
+                     + (f"{np.median(shear):.2g}, {max(shear):.2g}" if shear else "-") + " | "
                      + (", ".join(f"{name} ({k})" for name, k in sorted(others.items())) or "none") + " |")
     if len(lines) == 2:
         return ["missing (no state file yet)"]
@@ -482,7 +487,8 @@ def saved_equilibrium(df: pd.DataFrame) -> list[str]:
                     "(no equilibrium check), and prep-p0, the gel under pressure control at P = 0, which creeps and ends at "
                     "Loading.p0_time unless equilibrated before (the paper sets this intermediate state aside, section II C; "
                     "the first compression starts from it); any other stage that does not reach equilibrium stops its sample "
-                    "(\"Stages that failed\")."
+                    "(\"Stages that failed\"). The shear stress sigma_12 is not controlled (the cell stays rectangular, as the "
+                    "paper's, whose method imposes sigma_1 = sigma_2 = P only): what the packing keeps of it at equilibrium."
                     + (f" Studies whose state files are not committed: {', '.join(without)}." if without else "")]
 
 

@@ -213,5 +213,5 @@ def test_the_saved_states_equilibrium_is_recomputed_from_their_files(tmp_path):
     row = cells(next(l for l in lines if l.startswith("| series |")))
     stress = 0.334 / (1e-5 * 1.334)
     assert row[1:4] == ["3", "2", f"0, 0, {stress:.3g}, 0"]
-    assert row[4:] == ["1", f"{stress:.1e}", "prep-p0 (1)"]
+    assert row[4:] == ["1", f"{stress:.1e}", "0, 0", "prep-p0 (1)"]
     assert numerics.saved_equilibrium(pd.DataFrame()) == ["missing (no state file yet)"]
