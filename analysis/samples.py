@@ -140,7 +140,7 @@ def default_numerics(params: dict, free: tuple = ()) -> bool:
 
 def main_series_numerics(params: dict, free: tuple = ()) -> bool:
     """Whether a sample's parameters (parameters.json) are the main series' for type 2 with RR: mu_R/a = 0.005, the
-    main series' preparation (samples.case_of's main_prep: V0/V*, first pressure), default_numerics(params, free)."""
+    main series' preparation (case_of's main_prep: V0/V*, first pressure), default_numerics(params, free)."""
     return (params["preparation"]["kind"] == "type2" and params["law"]["mur_over_a"] == 0.005 and case_of(params)["main_prep"]
             and default_numerics(params, free))
 
