@@ -16,7 +16,7 @@ import pandas as pd  # noqa: E402
 
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
-from report_numerics import mean_pm  # noqa: E402
+from report_numerics import held_of, mean_pm  # noqa: E402
 from samples import default_numerics, main_series_samples, parameters  # noqa: E402
 from params import Loading, Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
 
@@ -138,7 +138,7 @@ def first_compression_rate(results: Path, out: Path | None = None) -> list[str]:
     T0 with adhesion; yade-scripts/one_step.py, results/one-step/*/runs.csv of stage prep-p0 and setting i_a), one
     row per gel and I_a: Phi after, the compression's duration, its largest strain rate over the limit (1: the limit
     bound) and times T (the largest inertial number I reached), the highest stress over P on the way; each gel's
-    V0/V*, mu_R/a and N from its sample's parameters.json.  With out, also the figure
+    V0/V*, mu_R/a and N from its sample's parameters.json, and what its runs held (held_of).  With out, also the figure
     out/first_compression_rate.png (Phi after against I_a)."""
     runs = [pd.read_csv(f) for f in sorted(Path(results).glob("one-step/*/runs.csv"))]
     runs = [r for r in runs if len(r) and (r.stage == "prep-p0").all() and (r.setting == "i_a").all()]
@@ -157,10 +157,11 @@ def first_compression_rate(results: Path, out: Path | None = None) -> list[str]:
         state = Path(str(r.state.iloc[0]))
         params = parameters(Path(results, *state.parts[-4:-2]))  # state: results/<study>/<sample>/states/prep-p0.npz
         v0, mur, n = params["preparation"]["v0_over_vstar"], params["law"]["mur_over_a"], params["preparation"]["n"]
+        gel = state.parent.parent.name + (f", {h}" if (h := held_of(r)) else "")
         for x in r.itertuples():
-            lines.append(f"| {state.parent.parent.name} | {v0:g} | {mur:g} | {n} | {x.value:g} | {x.phi:.4f} | {x.duration:.0f} | "
+            lines.append(f"| {gel} | {v0:g} | {mur:g} | {n} | {x.value:g} | {x.phi:.4f} | {x.duration:.0f} | "
                          f"{x.max_rate_over_limit:.2f} | {x.max_rate_over_limit * x.value:.2g} | {x.peak_stress_over_p:.1f} | {x.wall_time_s:.0f} |")
-        curves.append((f"{state.parent.parent.name} (V0/V* = {v0:g}, mu_R/a = {mur:g}, N = {n})", r.value.values, r.phi.values))
+        curves.append((f"{gel} (V0/V* = {v0:g}, mu_R/a = {mur:g}, N = {n})", r.value.values, r.phi.values))
     if out is not None:
         fig, ax = plt.subplots(figsize=(5.5, 4))
         for k, (label, i_a, phi) in enumerate(curves):

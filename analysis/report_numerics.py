@@ -633,6 +633,12 @@ def stage_variants(results: Path) -> list[str]:
     return lines
 
 
+def held_of(runs: pd.DataFrame) -> str:
+    """The Loading parameters a one_step.py folder held in every run (its --with; runs.csv's `held`), "" for none."""
+    held = runs["held"].dropna().astype(str) if "held" in runs else pd.Series(dtype=str)
+    return held.iloc[0] if len(held) else ""
+
+
 def trace_of(runs: Path, value: float) -> pd.DataFrame | None:
     """The trace of one run of one_step.py (runs: its runs.csv; value: the setting's value), None if not written."""
     f = runs.parent / f"trace-{value:.10g}.csv"
@@ -668,6 +674,7 @@ def one_step(results: Path, out: Path) -> list[str]:
     for runs in cases:
         r = pd.read_csv(runs).sort_values("value")
         value0 = getattr(Loading(), r.setting.iloc[0], math.nan)
+        setting = r.setting.iloc[0] + (f" ({h} held)" if (h := held_of(r)) else "")
         default = r[r.value == value0].phi
         same = r[(r.value / value0 - 1).abs() < 1e-5]
         if len(same) > 1:
@@ -675,7 +682,7 @@ def one_step(results: Path, out: Path) -> list[str]:
                             f"{same.phi.mean():.5f} +- {same.phi.std(ddof=1):.1e} (range {same.phi.min():.5f}-{same.phi.max():.5f}), "
                             f"duration {same.duration.min():.0f}-{same.duration.max():.0f} T")
         for _, x in r.iterrows():
-            lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {x.setting} | {x.value:.7g} | {x.phi_start:.5f} | {x.phi:.5f} | "
+            lines.append(f"| {x.state} | {x.p_from:.4g} -> {x.p_to:.4g} | {setting} | {x.value:.7g} | {x.phi_start:.5f} | {x.phi:.5f} | "
                          f"{x.phi - x.phi_start:+.2e} | {f'{x.phi - default.iloc[0]:+.2e}' if len(default) else '-'} | {x.duration:.1f} | "
                          f"{x.lowest_stress_over_p:.2f}, {x.peak_stress_over_p:.2f} | "
                          f"{x.max_kinetic:.2g} | {x.max_rate_over_limit:.3f} | {x.equilibrated} | {x.wall_time_s:.0f} |")

@@ -270,16 +270,17 @@ def test_the_agitation_table_counts_each_gel_once_at_its_own_size_with_the_defau
 
 def test_the_first_compressions_against_i_a_name_each_gels_agitation_and_size(tmp_path):
     """Two gels' first compressions rerun with I_a 0.05 and 0.002 (runs.csv of one_step.py): one row per run, I_a in
-    decreasing order, each with its gel's V0/V* and N read from the sample's parameters.json; a cell_mass rerun of
-    the same state and an I_a rerun of a later stage are other experiments, left out."""
+    decreasing order, each with its gel's V0/V* and N read from the sample's parameters.json, and what its runs held
+    (one_step.py --with) if anything; a cell_mass rerun of the same state and an I_a rerun of a later stage are other
+    experiments, left out."""
     rr = ContactLaw(mur_over_a=0.005)
     for name, prep in (("slow", Preparation(kind="type2", n=400, v0_over_vstar=0.095)), ("main", Preparation(kind="type2", n=300))):
         write_sample(tmp_path / "special" / name, rr, prep, [summary_row("prep-p0", 0.0, 0.36, branch="prep")], {})
 
-    def runs(case, sample, stage, setting, values):
+    def runs(case, sample, stage, setting, values, held=""):
         folder = tmp_path / "one-step" / case
         folder.mkdir(parents=True)
-        pd.DataFrame([dict(state=f"results/special/{sample}/states/{stage}.npz", stage=stage, setting=setting, value=v, phi=phi,
+        pd.DataFrame([dict(state=f"results/special/{sample}/states/{stage}.npz", stage=stage, setting=setting, held=held, value=v, phi=phi,
                            duration=d, max_rate_over_limit=rate, peak_stress_over_p=peak, wall_time_s=100.0)
                       for v, phi, d, rate, peak in values]).to_csv(folder / "runs.csv", index=False)
 
@@ -287,7 +288,9 @@ def test_the_first_compressions_against_i_a_name_each_gels_agitation_and_size(tm
     runs("main-prep-p0-i_a", "main", "prep-p0", "i_a", [(0.05, 0.5706, 150.0, 0.05, 9.0), (0.002, 0.5424, 209.8, 1.0, 5.2)])
     runs("main-prep-p0-cell_mass", "main", "prep-p0", "cell_mass", [(10.0, 0.55, 500.0, 0.02, 4.0)])
     runs("main-09-load-i_a", "main", "09-load-p0.1334", "i_a", [(0.01, 0.7, 10.0, 0.1, 1.1)])
+    runs("main-prep-p0-i_a-quench_time5000", "main", "prep-p0", "i_a", [(0.0001, 0.51, 1840.0, 1.0, 3.0)], held="quench_time=5000")
     lines = cases.first_compression_rate(tmp_path, tmp_path)
+    assert "| main, quench_time=5000 | 9.5 | 0.005 | 300 | 0.0001 | 0.5100 | 1840 | 1.00 | 0.0001 | 3.0 | 100 |" in lines
     rows = [l for l in lines if l.startswith("| main |") or l.startswith("| slow |")]
     assert rows == ["| main | 9.5 | 0.005 | 300 | 0.05 | 0.5706 | 150 | 0.05 | 0.0025 | 9.0 | 100 |",
                     "| main | 9.5 | 0.005 | 300 | 0.002 | 0.5424 | 210 | 1.00 | 0.002 | 5.2 | 100 |",

@@ -460,6 +460,22 @@ def test_a_step_rerun_at_the_state_s_own_pressure_changes_nothing_whatever_the_c
     assert "already" in again.stdout and len(pd.read_csv(out / "runs.csv")) == 2  # done values are not rerun
 
 
+def test_a_one_step_run_holds_the_with_parameters_in_every_run(reference, tmp_path):
+    """--with i_a=0.025 (half the default) on the step at the state's own pressure, where the limit does not bind: the
+    same trajectory (Phi to the bit) and the largest strain rate over its limit exactly twice the default's; runs.csv
+    says what was held."""
+    folder, _ = reference
+    state, p = folder / "states" / "01-load-p0.01334.npz", 0.01 * 10 ** (1 / 8)
+    free, held = tmp_path / "free", tmp_path / "held"
+    for out, extra in ((free, ()), (held, ("--with", "i_a=0.025"))):
+        result = run_one_step(state, "--to", p, "--set", "cell_mass=1", *extra, "--out", out)
+        assert result.returncode == 0, result.stderr[-2000:]
+    a, b = pd.read_csv(free / "runs.csv").iloc[0], pd.read_csv(held / "runs.csv").iloc[0]
+    assert b.phi == a.phi and b.steps == a.steps and a.max_rate_over_limit > 0
+    assert b.max_rate_over_limit == pytest.approx(2 * a.max_rate_over_limit, rel=1e-12)
+    assert b.held == "i_a=0.025" and pd.isna(a.held)
+
+
 def test_a_one_step_run_with_bad_input_stops_before_simulating(reference, tmp_path):
     folder, _ = reference
     state = folder / "states" / "01-load-p0.01334.npz"
@@ -469,7 +485,13 @@ def test_a_one_step_run_with_bad_input_stops_before_simulating(reference, tmp_pa
     assert bad.returncode != 0 and "cell_mass must be > 0" in bad.stderr
     bad = run_one_step(folder / "states" / "missing.npz", "--to", 0.0178, "--set", "cell_mass=1", "--out", tmp_path / "c", timeout=60)
     assert bad.returncode != 0 and "no state file" in bad.stderr
-    assert not any((tmp_path / d).exists() for d in "abc")
+    bad = run_one_step(state, "--to", 0.0178, "--set", "cell_mass=1", "--with", "cell_mass=2", "--out", tmp_path / "d", timeout=60)
+    assert bad.returncode != 0 and "'cell_mass' is no Loading parameter other than --set's" in bad.stderr
+    bad = run_one_step(state, "--to", 0.0178, "--set", "cell_mass=1", "--with", "i_a=fast", "--out", tmp_path / "e", timeout=60)
+    assert bad.returncode != 0 and "'fast' is no number" in bad.stderr
+    bad = run_one_step(state, "--to", 0.0178, "--set", "cell_mass=1", "--with", "i_a=-1", "--out", tmp_path / "f", timeout=60)
+    assert bad.returncode != 0 and "i_a must be" in bad.stderr
+    assert not any((tmp_path / d).exists() for d in "abcdef")
 
 
 def test_the_plugin_build_stamp_tells_an_install_built_from_other_sources(tmp_path):

@@ -1,7 +1,7 @@
 """One pressure step (loading or unloading), rerun from a saved equilibrium state with other values of a numerical
 setting: how much does the step's collapse depend on it?  Run by yade:
 
-    yade -n -x yade-scripts/one_step.py STATE --to P --set NAME=V1,V2,... [--out FOLDER]
+    yade -n -x yade-scripts/one_step.py STATE --to P --set NAME=V1,V2,... [--with NAME=V,...] [--out FOLDER]
 
 STATE is an engine-free state file of a study (results/<table>/<sample>/states/<stage>.npz):
 its law and loading parameters are read from it.  For each value V of the Loading parameter
@@ -9,12 +9,14 @@ NAME (params.Loading; e.g. cell_mass), the scene is rebuilt from STATE (restore.
 equilibrated under the pressure P (the unit of the study's tables: P* with adhesion, P / K_N
 without) exactly as a stage of the study is (compression.equilibrate), while the diagonal
 2D stress (force per unit length, compression positive), Phi, the kinetic energy per grain
-and the cell's strain rates are recorded every --sample inertial times.
+and the cell's strain rates are recorded every --sample inertial times.  --with holds other
+Loading parameters at given values in every run (e.g. quench_time=5000: a compression slower
+than the default quench_time is not quenched on the way).
 
-FOLDER (default results/one-step/<sample>-<stage>-<NAME>/) receives trace-<V>.csv per value
+FOLDER (default results/one-step/<sample>-<stage>-<NAME>[-<HELD><V>...]/) receives trace-<V>.csv per value
 (V to 10 digits; t in inertial times T from the start; sigma1, sigma2 in the scene's units,
 a = m = 1 and F0 = 1 with adhesion) and runs.csv (not summary.csv: this is no study), one row
-per value: Phi before and after, the step's duration, the highest and lowest stress over P on
+per value: the parameters held (--with), Phi before and after, the step's duration, the highest and lowest stress over P on
 the way (the mean of the two axes), the largest kinetic energy per grain, the largest strain
 rate over its limit, the residuals, git revision, the plugin's build revision, YADE version,
 threads.  A value already in runs.csv is not rerun; every value is checked before any
@@ -64,13 +66,15 @@ def arguments(argv):
     p.add_argument("state", type=Path, help="state file of a study (states/<stage>.npz)")
     p.add_argument("--to", type=float, required=True, help="the pressure of the step, in the study's unit")
     p.add_argument("--set", required=True, help="NAME=V1,V2,...: a Loading parameter and its values")
+    p.add_argument("--with", dest="held", default="", help="NAME=V,NAME=V,...: other Loading parameters held at V in every run")
     p.add_argument("--sample", type=float, default=0.05, help="time between two trace rows, in inertial times (0.05)")
     p.add_argument("--out", type=Path, help="output folder")
     return p.parse_args(argv)
 
 
-def settings(state: Path, assignment: str) -> tuple[dict, ContactLaw, str, list]:
-    """The state's meta data, its law, and the Loading of each value; errors before any simulation."""
+def settings(state: Path, assignment: str, held: str = "") -> tuple[dict, ContactLaw, str, dict, list]:
+    """The state's meta data, its law, the setting's name, the parameters held (name -> value) and the Loading of each
+    value; errors before any simulation."""
     if not state.is_file():
         sys.exit(f"error: no state file {state}")
     try:
@@ -83,13 +87,22 @@ def settings(state: Path, assignment: str) -> tuple[dict, ContactLaw, str, list]
     fields = {f.name for f in dataclasses.fields(Loading)}
     if name not in fields:
         sys.exit(f"error: --set: {name!r} is no Loading parameter (one of {', '.join(sorted(fields))})")
+    fixed = {}
+    for item in filter(None, held.split(",")):
+        key, _, value = item.partition("=")
+        if key not in fields or key == name:
+            sys.exit(f"error: --with: {key!r} is no Loading parameter other than --set's {name!r}")
+        try:
+            fixed[key] = float(value)
+        except ValueError:
+            sys.exit(f"error: --with {item}: {value!r} is no number")
     try:
         law = ContactLaw(**meta["law"])
-        base = dict(meta["loading"], unload_from=tuple(meta["loading"].get("unload_from", ())))
+        base = dict(meta["loading"], unload_from=tuple(meta["loading"].get("unload_from", ())), **fixed)
         loadings = [(float(v), Loading(**dict(base, **{name: float(v)}))) for v in values.split(",")]
     except (ValueError, TypeError, ParameterError) as e:
-        sys.exit(f"error: --set {assignment}: {e}")
-    return meta, law, name, loadings
+        sys.exit(f"error: --set {assignment} --with {held}: {e}")
+    return meta, law, name, fixed, loadings
 
 
 def run_one(state: Path, law: ContactLaw, loading: Loading, p: float, sample: float) -> tuple[dict, list]:
@@ -111,11 +124,12 @@ def run_one(state: Path, law: ContactLaw, loading: Loading, p: float, sample: fl
 
 def main(argv):
     a = arguments(argv)
-    meta, law, name, loadings = settings(a.state, a.set)
+    meta, law, name, fixed, loadings = settings(a.state, a.set, a.held)
     if not a.to > 0:
         sys.exit(f"error: --to must be a pressure > 0, got {a.to}")
     p = a.to * (1.0 if law.cohesive else law.kappa)  # reduced units, as study.stages
-    out = a.out or ROOT / "results" / "one-step" / f"{meta.get('description', 'state')}-{a.state.stem}-{name}"
+    held = "".join(f"-{k}{v:g}" for k, v in fixed.items())
+    out = a.out or ROOT / "results" / "one-step" / f"{meta.get('description', 'state')}-{a.state.stem}-{name}{held}"
     out.mkdir(parents=True, exist_ok=True)
     runs = out / "runs.csv"
     done = set()
@@ -125,7 +139,8 @@ def main(argv):
     state = a.state.resolve()
     source = dict(state=str(state.relative_to(ROOT)) if state.is_relative_to(ROOT) else str(state),
                   stage=meta.get("stage", {}).get("stage", a.state.stem),
-                  p_from=meta.get("stage", {}).get("p_star" if law.cohesive else "p_over_kn", math.nan), p_to=a.to, setting=name)
+                  p_from=meta.get("stage", {}).get("p_star" if law.cohesive else "p_over_kn", math.nan), p_to=a.to, setting=name,
+                  held=" ".join(f"{k}={v:g}" for k, v in fixed.items()))
     for value, loading in loadings:
         if value in done:
             print(f"{name} = {value:.10g}: in {runs} already")
