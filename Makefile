@@ -37,7 +37,8 @@
 #                    with cell_damping 0.25 (three replicas, 0.2499999-0.2500001) and 0 (about 0.6 h);
 #                    the first compression of the N = 400 gel t2RR-v0.095 and of the default sample with
 #                    cell_mass 1 and 10 (0.6 h) and with I_a 0.05 (the default), 0.01, 0.002, 0.0005, 0.0002
-#                    (the last three bind: about 2 h), and the default sample with 0.0001 (0.5 h); values
+#                    (the last three bind: about 2 h), both with 0.0001 (2 h), and the default sample with
+#                    0.0001 and quench_time 5000 (no quench before the compression ends: 0.5 h); values
 #                    already run are skipped
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
@@ -121,7 +122,9 @@ one-step: $(YADE)
 		--set cell_damping=0.25,0.2500001,0.2499999,0 || exit 1; done
 	for s in special-n1400/t2RR-v0.095 default/t2RR-n300; do $(ONE_STEP) results/$$s/states/prep-p0.npz --to 0.01 \
 		--set cell_mass=1,10 || exit 1; $(ONE_STEP) results/$$s/states/prep-p0.npz --to 0.01 --set i_a=0.05,0.01,0.002,0.0005,0.0002 || exit 1; done
-	$(ONE_STEP) results/default/t2RR-n300/states/prep-p0.npz --to 0.01 --set i_a=0.0001
+	for s in special-n1400/t2RR-v0.095 default/t2RR-n300; do $(ONE_STEP) results/$$s/states/prep-p0.npz --to 0.01 \
+		--set i_a=0.0001 || exit 1; done
+	$(ONE_STEP) results/default/t2RR-n300/states/prep-p0.npz --to 0.01 --set i_a=0.0001 --with quench_time=5000
 
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table
