@@ -161,14 +161,15 @@ def first_compression_rate(results: Path, out: Path | None = None) -> list[str]:
         for x in r.itertuples():
             lines.append(f"| {gel} | {v0:g} | {mur:g} | {n} | {x.value:g} | {x.phi:.4f} | {x.duration:.0f} | "
                          f"{x.max_rate_over_limit:.2f} | {x.max_rate_over_limit * x.value:.2g} | {x.peak_stress_over_p:.1f} | {x.wall_time_s:.0f} |")
-        curves.append((f"{gel} (V0/V* = {v0:g}, mu_R/a = {mur:g}, N = {n})", r.value.values, r.phi.values))
+        curves.append((f"{gel} (V0/V* = {v0:g}, mu_R/a = {mur:g}, N = {n})", r.value.values, r.phi.values, bool(held_of(r))))
     if out is not None:
         fig, ax = plt.subplots(figsize=(5.5, 4))
-        for k, (label, i_a, phi) in enumerate(curves):
-            ax.semilogx(i_a, phi, "o-", color=f"C{k}", label=label)
+        for k, (label, i_a, phi, held) in enumerate(curves):  # runs that held a parameter: open squares
+            ax.semilogx(i_a, phi, "s--" if held else "o-", color=f"C{k}", mfc="none" if held else None, label=label)
         ax.axvline(Loading().i_a, color="k", lw=0.5, ls=":")
         ax.set_xlabel("I_a of the first compression")
         ax.set_ylabel(f"Phi at P* = {Preparation(kind='type2').first_pressure:g}")
+        ax.margins(y=0.3)  # room for the legend below the curves
         ax.legend(fontsize=7, loc="lower right")
         plotting.save(fig, Path(out) / "first_compression_rate.png")
         lines += ["", "![Phi after the first compression against I_a](first_compression_rate.png)"]
