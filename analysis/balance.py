@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "yade-scripts"))
+import equilibrium  # noqa: E402  (plain numpy: the criteria as the run's check applies them)
 from params import DENSITY  # noqa: E402  (plain Python: the disks' mass per unit area, m = 1 for a diameter a = 1)
 
 #: the residuals, in the order of the criteria above
@@ -52,20 +53,22 @@ def kinetic_energy_per_grain(state) -> float:
     return float((0.5 * m * (u**2).sum(axis=1) + 0.25 * m * r**2 * state.spin**2).sum() / len(r)) if len(r) else 0.0
 
 
-def residuals(state, pressure: float, f0: float) -> dict:
-    """The four residuals (absolute, in the file's units) and F1 = max(F0, P a); pressure P in the scene's units (the
-    file's meta: stage.pressure)."""
-    f = state.net_forces()
+def residuals(state, pressure: float, f0: float) -> equilibrium.Residuals:
+    """The four residuals (absolute, in the file's units) and F1 = max(F0, P a), as the run's check forms them
+    (yade-scripts/equilibrium.py) but from the file's contacts; pressure P in the scene's units (the file's meta:
+    stage.pressure)."""
     sigma = stress_tensor(state)
-    return dict(force=float(np.sqrt((f**2).sum(axis=1)).max()) if len(f) else 0.0,
-                moment=float(np.abs(net_moments(state)).max()) if len(state.radius) else 0.0,
-                stress=float(max(abs(sigma[0, 0] - pressure), abs(sigma[1, 1] - pressure))),
-                kinetic=kinetic_energy_per_grain(state), f1=max(f0, pressure))
+    return equilibrium.residuals(state.net_forces(), net_moments(state), (sigma[0, 0], sigma[1, 1]), pressure,
+                                 kinetic_energy_per_grain(state), f0)
+
+
+def tolerances(loading: dict) -> equilibrium.Tolerances:
+    """A sample's tolerances from its loading parameters (a state file's meta: loading.tol_*)."""
+    return equilibrium.Tolerances(*(loading[f"tol_{k}"] for k in CRITERIA))
 
 
 def ratios(state) -> dict:
     """Each residual of a study's state file over its tolerance (the file's meta: its loading's tol_* and its stage's
     pressure and F0): all below 1 means the file shows an equilibrated state."""
-    stage, loading = state.meta["stage"], state.meta["loading"]
-    res = residuals(state, stage["pressure"], stage["f0"])
-    return {k: res[k] / (loading[f"tol_{k}"] * res["f1"]) for k in CRITERIA}
+    stage = state.meta["stage"]
+    return residuals(state, stage["pressure"], stage["f0"]).ratios(tolerances(state.meta["loading"]))

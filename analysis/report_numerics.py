@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections import Counter
 from pathlib import Path
 
 import matplotlib
@@ -27,6 +28,7 @@ import plotting  # noqa: E402
 import state as state_file  # noqa: E402
 from samples import TABLES, expected_stages, main_series_numerics, main_series_samples, parameters  # noqa: E402
 from params import Loading  # noqa: E402  (plain Python, on the path that samples sets: the parameters and their defaults)
+from equilibrium import Residuals  # noqa: E402  (plain numpy: the criteria of section II D 1)
 from table import check_table  # noqa: E402  (plain Python: the rows of a table)
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -459,18 +461,19 @@ def saved_equilibrium(df: pd.DataFrame) -> list[str]:
         if not files:
             without.append(study)
             continue
-        worst, above, differ, checked, shear, others = dict.fromkeys(balance.CRITERIA, 0.0), 0, 0.0, 0, [], {}
+        worst, above, differ, checked, shear, others = dict.fromkeys(balance.CRITERIA, 0.0), 0, 0.0, 0, [], Counter()
         for r, path in files:
             s = state_file.load(path) if r.equilibrated is True else None
             if s is None or "stage" not in s.meta or "loading" not in s.meta:  # study.py records both
-                name = r.stage if s is None else "no record of its run, not checked"
-                others[name] = others.get(name, 0) + 1
+                others[r.stage if s is None else "no record of its run, not checked"] += 1
                 continue
-            stage, loading = s.meta["stage"], s.meta["loading"]
-            res, q = balance.residuals(s, stage["pressure"], stage["f0"]), balance.ratios(s)
+            stage, tol = s.meta["stage"], balance.tolerances(s.meta["loading"])
+            res = balance.residuals(s, stage["pressure"], stage["f0"])
+            q = res.ratios(tol)
             worst = {k: max(worst[k], q[k]) for k in balance.CRITERIA}
             above += max(q.values()) >= 1
-            differ = max(differ, *(abs(res[k] - getattr(r, f"res_{k}")) / (loading[f"tol_{k}"] * res["f1"]) for k in balance.CRITERIA))
+            recorded = Residuals(*(getattr(r, f"res_{k}") for k in balance.CRITERIA), f1=res.f1).ratios(tol)  # the run's
+            differ = max(differ, *(abs(q[k] - recorded[k]) for k in balance.CRITERIA))
             checked += 1
             if stage["pressure"] > 0:
                 shear.append(abs(balance.stress_tensor(s)[0, 1]) / stage["pressure"])

@@ -64,7 +64,7 @@ def test_the_residuals_are_over_the_samples_tolerances_in_units_of_f1():
     assert q["stress"] == pytest.approx(2e-6 / (1e-5 * 2.0 * (1 + 1e-6)), rel=1e-8)
     assert q["force"] == q["moment"] == q["kinetic"] == 0
     s3 = lattice(fn=2.0, meta=dict(stage=dict(pressure=2.0, f0=3.0), loading=loading))
-    assert balance.residuals(s3, 2.0, 3.0)["f1"] == 3.0 and balance.ratios(s3)["stress"] == pytest.approx(0, abs=1e-9)
+    assert balance.residuals(s3, 2.0, 3.0).f1 == 3.0 and balance.ratios(s3)["stress"] == pytest.approx(0, abs=1e-9)
     fn = np.full(2 * N_SIDE**2, 2.0)
     fn[0] += 1e-5  # disk 0 pushed by 1e-5 more along -x, its neighbour along +x
     pushed = State({**s.arrays, "fn_elastic": fn}, s.meta)
