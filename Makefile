@@ -75,7 +75,7 @@ which-yade:
 	@echo $(YADE)
 
 test: $(YADE)
-	$(PYTHON) -m pytest -q tests
+	$(PYTHON) -m pytest -q --durations=15 tests
 
 study: $(YADE)
 	$(PYTHON) yade-scripts/table.py $(TABLE)

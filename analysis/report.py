@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import math
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -100,11 +101,10 @@ def sizes(df: pd.DataFrame) -> list[int]:
     return [PAPER_N] + sorted(int(n) for n in set(df.n) if int(n) != PAPER_N) if len(df) else [PAPER_N]
 
 
-def table_ii(df: pd.DataFrame) -> str:
-    """Phi (and z) at the lowest pressure, per kind, with and without RR (Table II, section II C); the paper's
-    N = 1400 always shown (missing where not run), other sizes where samples exist."""
-    lines = ["| sample type | RR | N | samples | Phi (this work) | Phi (paper, N = 1400) | deviation | z (this work) | z (paper, typical) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+def table_ii_rows(df: pd.DataFrame) -> list[dict]:
+    """Table II's rows (section II C): per sample size (the paper's N always, others where samples exist), kind and RR,
+    the mean and spread of Phi (and z) at the lowest pressure over the samples, beside the paper's values."""
+    rows = []
     for n_disks in sizes(df):
         for kind, case, pressure in [("cohesionless", "cohesionless {} P/K_N=1e-5", "P/K_N = 1e-5"), ("type1", "type 1 {} P*=0.01", "P* = 0.01"),
                                      ("type2", "type 2 {} P*=0.01", "P* = 0.01")]:
@@ -116,26 +116,46 @@ def table_ii(df: pd.DataFrame) -> str:
                 m, s, n = mean_std(list(sel.phi) if len(sel) else [])
                 ref, ref_pm = paper("Phi", case.format("RR" if rr else "noRR"))
                 zm, _, _ = mean_std(list(sel.z) if len(sel) else [])
-                zref = "" if kind == "cohesionless" else f"{paper('z', 'cohesive RR P*=0.01' if rr else 'cohesive noRR P*=0.01')[0]:.1f}"
-                phi = "missing" if m is None else (f"{m:.3f} +- {s:.3f}" if s is not None else f"{m:.3f} (one sample)")
-                lines.append(f"| {KIND_LABEL[kind]} ({pressure}) | {'yes' if rr else 'no'} | {n_disks} | {n} | {phi} | {ref:.3f}"
-                             f"{f' +- {ref_pm:.3f}' if ref_pm else ''} | {deviation(m, s, ref, ref_pm)} | {fmt(zm, 2)} | {zref} |")
+                z_ref = None if kind == "cohesionless" else paper("z", "cohesive RR P*=0.01" if rr else "cohesive noRR P*=0.01")[0]
+                rows.append(dict(label=f"{KIND_LABEL[kind]} ({pressure})", rr=rr, n_disks=n_disks, samples=n, mean=m, std=s,
+                                 ref=ref, ref_pm=ref_pm, z=zm, z_ref=z_ref))
+    return rows
+
+
+def table_ii(rows: list[dict]) -> str:
+    """Table II from table_ii_rows."""
+    lines = ["| sample type | RR | N | samples | Phi (this work) | Phi (paper, N = 1400) | deviation | z (this work) | z (paper, typical) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        m, s = r["mean"], r["std"]
+        phi = "missing" if m is None else (f"{m:.3f} +- {s:.3f}" if s is not None else f"{m:.3f} (one sample)")
+        ref = f"{r['ref']:.3f}" + (f" +- {r['ref_pm']:.3f}" if r["ref_pm"] else "")
+        z_ref = "" if r["z_ref"] is None else f"{r['z_ref']:.1f}"
+        lines.append(f"| {r['label']} | {'yes' if r['rr'] else 'no'} | {r['n_disks']} | {r['samples']} | {phi} | {ref} | "
+                     f"{deviation(m, s, r['ref'], r['ref_pm'])} | {fmt(r['z'], 2)} | {z_ref} |")
     return "\n".join(lines)
+
+
+def phi_max_values(df: pd.DataFrame, n_disks: int) -> tuple[float | None, float | None, int]:
+    """Phi_max of the finished full consolidation cycles of type 2 samples with RR of N disks (section III B): mean,
+    spread (None under two samples) and count."""
+    sel = df[(df.kind == "type2") & df.rr & (df.mur_over_a == 0.005) & (df.program == "consolidation") & df.main_prep
+             & (df.n == n_disks)] if len(df) else df
+    values = []
+    for sample, g in (sel.groupby("sample") if len(sel) else []):
+        if (g.branch == "unload").any() and g.stage.iloc[-1].endswith("unload-p0.01"):
+            values.append(float(g.phi.max()))
+    return mean_std(values)
 
 
 def phi_max(df: pd.DataFrame) -> str:
     """Phi_max of the full consolidation cycle of type 2 samples with RR (section III B), per sample size."""
     ref, ref_pm = paper("Phi_max", "type 2 RR")
-    sel = df[(df.kind == "type2") & df.rr & (df.mur_over_a == 0.005) & (df.program == "consolidation") & df.main_prep] if len(df) else df
     out = []
     for n_disks in sizes(df):
-        values = []
-        for sample, g in (sel[sel.n == n_disks].groupby("sample") if len(sel) else []):
-            if (g.branch == "unload").any() and g.stage.iloc[-1].endswith("unload-p0.01"):
-                values.append(float(g.phi.max()))
-        if n_disks != PAPER_N and not values:
+        m, s, n = phi_max_values(df, n_disks)
+        if n_disks != PAPER_N and not n:
             continue
-        m, s, n = mean_std(values)
         out.append(f"Phi_max of type 2 samples with RR at N = {n_disks} after the full cycle to P* = 13.33 and back: "
                    f"{'missing (no finished cycle yet)' if m is None else f'{m:.4f}' + (f' +- {s:.4f}' if s else '') + f' over {n} sample(s)'}; "
                    f"paper (N = 1400) {ref:.3f} +- {ref_pm:.3f}; deviation {deviation(m, s, ref, ref_pm)}.")
@@ -451,64 +471,142 @@ def figure_force_wing(df: pd.DataFrame, out: Path) -> str | None:
     return plotting.save(fig, out / "force_pdf_scaled.png")
 
 
-def table_iii(df: pd.DataFrame) -> str:
-    """Eq. 11 fitted to each type 2 sample's loading branch from the paper's P0* on (Table III)."""
+#: the cases of Table III, by mu_R/a
+TABLE_III_MUR = (0.0, 0.005, 0.5)
+
+
+@dataclass
+class Eq11Sample:
+    """One type 2 sample's loading branch from the paper's P0* on, and its fit of Eq. 11 (None: why not, in `why`)."""
+    label: str
+    n_disks: int
+    pts: pd.DataFrame
+    fit: consolidation.Eq11Fit | None
+    why: str = ""
+
+
+def eq11_samples(df: pd.DataFrame, mur: float, p0: float) -> list[Eq11Sample]:
+    """Eq. 11 fitted to the loading branch of each type 2 sample of this mu_R/a, from P0* on (Table III)."""
+    loads = df[(df.kind == "type2") & (df.branch == "load") & df.main_prep & (df.mur_over_a == mur)] if len(df) else df
+    out = []
+    for sample, g in (loads.groupby("sample") if len(loads) else []):
+        n_disks = int(g.n.iloc[0])
+        label = sample if n_disks == PAPER_N else f"{sample} (N = {n_disks})"
+        pts = g[g.p_star >= p0 * (1 - 1e-3)]
+        if len(pts) < 8:
+            out.append(Eq11Sample(label, n_disks, pts, None, f"missing (fewer than 8 loading states above P0* = {p0:g})"))
+            continue
+        try:
+            f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
+        except RuntimeError:
+            out.append(Eq11Sample(label, n_disks, pts, None, "missing (the fit of Eq. 11 did not converge)"))
+            continue
+        if not f.determined:
+            out.append(Eq11Sample(label, n_disks, pts, None, f"undetermined (loading states up to P* = {pts.p_star.max():.3g} only: "
+                                  "Eq. 11's P1*, alpha and Phi_max are not constrained yet)"))
+            continue
+        out.append(Eq11Sample(label, n_disks, pts, f))
+    return out
+
+
+def eq11_mean(fitted: list[Eq11Sample], p0: float) -> tuple[int, dict | None]:
+    """Eq. 11 fitted to the mean 1/Phi of the samples of the paper's N with a fit, on the same pressures, with
+    bootstrap errors over samples (consolidation.bootstrap_eq11): their count and the bootstrap's result (None under
+    two samples, or if the fit did not converge)."""
+    paper_n = [(e.pts.p_star.values, e.pts.phi.values) for e in fitted if e.fit is not None and e.n_disks == PAPER_N]
+    same = [c for c in paper_n if len(c[0]) == len(paper_n[0][0]) and np.allclose(c[0], paper_n[0][0], rtol=1e-6)]
+    if len(same) < 2:
+        return len(same), None
+    try:
+        return len(same), consolidation.bootstrap_eq11(same, p0)
+    except (RuntimeError, ValueError):
+        return len(same), None
+
+
+def table_iii_fits(df: pd.DataFrame) -> dict[float, tuple[list[Eq11Sample], tuple[int, dict | None]]]:
+    """Table III's fits by mu_R/a: each sample's, and that of their mean."""
+    fits = {}
+    for mur in TABLE_III_MUR:
+        p0 = paper("P0*", f"mu_R/a={mur:g}")[0]
+        samples = eq11_samples(df, mur, p0)
+        fits[mur] = samples, eq11_mean(samples, p0)
+    return fits
+
+
+def table_iii(fits: dict) -> str:
+    """Table III from table_iii_fits."""
     lines = ["| sample | mu_R/a | points | lambda | alpha | P1* | Phi0 | Phi_max | lambda of Eq. 9 (P0* to 0.1) | paper lambda | paper alpha | paper P1* | paper Phi_max |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    loads = df[(df.kind == "type2") & (df.branch == "load") & df.main_prep] if len(df) else df
-    for mur in (0.0, 0.005, 0.5):
+    for mur, (samples, (count, b)) in fits.items():
         case = f"mu_R/a={mur:g}"
         p0 = paper("P0*", case)[0]
         refs = " | ".join(f"{v:.3g}" + (f" +- {e:.2g}" if e else "") for v, e in (paper(q, case) for q in ("lambda", "alpha", "P1*", "Phi_max")))
-        samples = loads[loads.mur_over_a == mur].groupby("sample") if len(loads) else []
-        if not len(samples):
+        if not samples:
             lines.append(f"| missing | {mur:g} | 0 | missing | missing | missing | missing | missing | missing | {refs} |")
-        curves, sizes_of = [], []  # the mean over samples takes the paper's N only
-        for sample, g in samples:
-            if int(g.n.iloc[0]) != PAPER_N:
-                sample = f"{sample} (N = {int(g.n.iloc[0])})"
-            pts = g[g.p_star >= p0 * (1 - 1e-3)]
-            if len(pts) < 8:
-                lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (fewer than 8 loading states above P0* = {p0:g}) | | | | | | {refs} |")
+        for e in samples:
+            f = e.fit
+            if f is None:
+                eq9 = f" {eq9_cell(e.pts, p0)} " if len(e.pts) >= 8 else " "  # too few points: Eq. 9 not fitted either
+                lines.append(f"| {e.label} | {mur:g} | {len(e.pts)} | {e.why} | | | | |{eq9}| {refs} |")
                 continue
-            try:
-                f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
-            except RuntimeError:
-                lines.append(f"| {sample} | {mur:g} | {len(pts)} | missing (the fit of Eq. 11 did not converge) | | | | | {eq9_cell(pts, p0)} | {refs} |")
-                continue
-            if not f.determined:
-                lines.append(f"| {sample} | {mur:g} | {len(pts)} | undetermined (loading states up to P* = {pts.p_star.max():.3g} only: "
-                             f"Eq. 11's P1*, alpha and Phi_max are not constrained yet) | | | | | {eq9_cell(pts, p0)} | {refs} |")
-                continue
-            curves.append((pts.p_star.values, pts.phi.values))
-            sizes_of.append(int(g.n.iloc[0]))
-            e = f.errors
-            lines.append(f"| {sample} | {mur:g} | {len(pts)} | {f.lam:.3f} +- {e['lam']:.3f} | {f.alpha:.2f} +- {e['alpha']:.2f} | "
-                         f"{f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.3f} | {f.phi_max:.4f} | {eq9_cell(pts, p0)} | {refs} |")
-        paper_n = [c for c, n in zip(curves, sizes_of) if n == PAPER_N]
-        same = [c for c in paper_n if len(c[0]) == len(paper_n[0][0]) and np.allclose(c[0], paper_n[0][0], rtol=1e-6)]
-        if len(same) >= 2:
-            try:
-                b = consolidation.bootstrap_eq11(same, p0)
-            except (RuntimeError, ValueError):
-                lines.append(f"| mean of {len(same)} samples | {mur:g} | | missing (the fit of Eq. 11 did not converge) | | | | | | {refs} |")
-                continue
-            f, e = b["fit"], b["errors"]
-            lines.append(f"| mean of {len(same)} samples (bootstrap, {b['resamples']} resamples) | {mur:g} | {len(same[0][0])} | {f.lam:.3f} +- {e['lam']:.3f} | "
-                         f"{f.alpha:.2f} +- {e['alpha']:.2f} | {f.p1:.3f} +- {e['p1']:.3f} | {f.phi0:.4f} +- {e['phi0']:.4f} | "
-                         f"{f.phi_max:.4f} +- {e['phi_max']:.4f} | | {refs} |")
+            err = f.errors
+            lines.append(f"| {e.label} | {mur:g} | {len(e.pts)} | {f.lam:.3f} +- {err['lam']:.3f} | {f.alpha:.2f} +- {err['alpha']:.2f} | "
+                         f"{f.p1:.3f} +- {err['p1']:.3f} | {f.phi0:.3f} | {f.phi_max:.4f} | {eq9_cell(e.pts, p0)} | {refs} |")
+        if count >= 2 and b is None:
+            lines.append(f"| mean of {count} samples | {mur:g} | | missing (the fit of Eq. 11 did not converge) | | | | | | {refs} |")
+        elif b is not None:
+            f, err = b["fit"], b["errors"]
+            points = len(next(e.pts for e in samples if e.fit is not None and e.n_disks == PAPER_N))
+            lines.append(f"| mean of {count} samples (bootstrap, {b['resamples']} resamples) | {mur:g} | {points} | {f.lam:.3f} +- {err['lam']:.3f} | "
+                         f"{f.alpha:.2f} +- {err['alpha']:.2f} | {f.p1:.3f} +- {err['p1']:.3f} | {f.phi0:.4f} +- {err['phi0']:.4f} | "
+                         f"{f.phi_max:.4f} +- {err['phi_max']:.4f} | | {refs} |")
     return "\n".join(lines)
 
 
-def physics_sections(df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path) -> list[str]:
+def glance_row(quantity: str, ref: float, ref_pm: float | None, mean: float | None, err: float | None, error_bar: str,
+               samples: int, where: str, digits: int = 3) -> str:
+    """A row of the glance table: the paper's value beside this work's, and their deviation (deviation())."""
+    this = "missing" if mean is None else f"{mean:.{digits}f}" + (f" +- {err:.{digits}f}" if err is not None else "")
+    return (f"| {quantity} | {ref:.{digits}f}{f' +- {ref_pm:.{digits}f}' if ref_pm else ''} | {this} | "
+            f"{error_bar if mean is not None and err is not None else '-'} | {samples} | {deviation(mean, err, ref, ref_pm)} | {where} |")
+
+
+def glance(ii: list[dict], df: pd.DataFrame, fits: dict) -> list[str]:
+    """The paper's headline numbers at its N = 1400 beside this work's, from the sections that compare them: Table II
+    (Phi at the lowest pressure), Phi_max of the full cycle (section III B) and the Eq. 11 fits of Table III."""
+    lines = ["| quantity | paper (N = 1400) | this work (N = 1400) | error bar | samples | deviation | section |",
+             "|---|---|---|---|---|---|---|"]
+    for r in (r for r in ii if r["n_disks"] == PAPER_N):
+        lines.append(glance_row(f"Phi, {r['label']}, {'with' if r['rr'] else 'without'} RR", r["ref"], r["ref_pm"], r["mean"], r["std"],
+                                "spread over samples", r["samples"], "Table II"))
+    m, s, n = phi_max_values(df, PAPER_N)
+    lines.append(glance_row("Phi_max of the cycle to P* = 13.33 and back, type 2 with RR", *paper("Phi_max", "type 2 RR"), m, s,
+                            "spread over samples", n, "Consolidation", 4))
+    for mur, (samples, (count, b)) in fits.items():
+        fitted = [e for e in samples if e.fit is not None and e.n_disks == PAPER_N]
+        if b is not None:
+            f, err, bar, n = b["fit"], b["errors"], f"bootstrap over {count} samples", count
+        elif len(fitted) == 1:
+            f, err, bar, n = fitted[0].fit, fitted[0].fit.errors, "the fit's standard error", 1
+        else:
+            f, err, bar, n = None, {}, "", len(fitted)
+        for quantity, key, digits in (("lambda", "lam", 3), ("alpha", "alpha", 2), ("P1*", "p1", 3), ("Phi_max", "phi_max", 4)):
+            lines.append(glance_row(f"{quantity} of Eq. 11, mu_R/a = {mur:g}", *paper(quantity, f"mu_R/a={mur:g}"),
+                                    None if f is None else getattr(f, key), err.get(key), bar, n, "Table III", digits))
+    return lines + ["", "Deviation: in units of the combined error bars where both have one, else the plain difference. "
+                    "Each section discusses its own numbers; the mean Eq. 11 fits take the samples of the same pressures."]
+
+
+def physics_sections(df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path, ii: list[dict], fits: dict) -> list[str]:
     """The sections that compare the samples with the paper (every study but the numerical ones; the agitation table
     also takes the numerical studies' samples whose settings are all at their defaults, from all_studies; the first
     compressions rerun against I_a, results/one-step/).  A branch
-    (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools samples."""
+    (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools samples.  ii and
+    fits: table_ii_rows and table_iii_fits of the pooled samples, which the glance shares."""
     every, df = df, df[df.source == ""]
     parts = ["## Table II: solid fraction at the lowest pressure", "",
               "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
-              "standard deviation; deviation in units of the combined error bars.", "", table_ii(df), "",
+              "standard deviation; deviation in units of the combined error bars.", "", table_ii(ii), "",
               "Type 1 and cohesionless samples are compressed from the fluid by the stress-controlled cell, whose mass and "
               "damping the paper does not give: they move Phi by about 0.01 (section \"The cell's dynamics\" below).", "",
               "## Consolidation", "", phi_max(df), "", f"![Phi against pressure]({figure_phi(df, out)})", "",
@@ -521,7 +619,7 @@ def physics_sections(df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, res
               "## Table III: fit of Eq. 11 (regimes II-III)", "",
               "Each type 2 sample's loading branch from the paper's P0* on; one standard error from the fit's covariance; "
               "with two samples or more, the fit of their mean 1/Phi with bootstrap errors over samples.", "",
-              table_iii(df), ""]
+              table_iii(fits), ""]
     inv = structure.figure_inverse_phi(df, out, paper)
     parts += ["## 1/Phi against ln P* with Eq. 11 (Fig. 11)", "", f"![1/Phi]({inv})" if inv else "missing (no type 2 loading state yet)", "",
               "## Cohesionless cycle (section III A) and Eq. 8", "", *structure.cohesionless_cycle(df), "",
@@ -584,6 +682,8 @@ def build(results: Path, out: Path) -> Path:
              "from the runs under `results/`. Pressures: P* = a P / F0 (cohesive), P / K_N (cohesionless); stresses compression positive. "
              "Values the runs have not produced yet show as *missing*.", ""]
     one_step = ["## One pressure step against a numerical setting (the cell's mass and damping, the time step)", "", *numerics.one_step(results, out), ""]
+    pooled = df[df.source == ""] if len(df) else df  # a branch (Loading.branch_of) shows in its own sections only
+    ii, fits = (table_ii_rows(pooled), table_iii_fits(pooled)) if len(pooled) else ([], {})
     if every.empty:
         parts += ["No study under results/ yet.", "", *one_step]
     else:
@@ -591,6 +691,7 @@ def build(results: Path, out: Path) -> Path:
                   "Samples by study (the paper's series first; a stage under way is not counted done). "
                   "What each sample's remaining stages should cost: \"Work left\", at the end of the next section.", "",
                   standing(every, results), "",
+                  "## The paper's numbers at a glance", "", *glance(ii, pooled, fits), "",
                   "## Samples and provenance", "", provenance(every), "",
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",
@@ -602,7 +703,7 @@ def build(results: Path, out: Path) -> Path:
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:
-            parts += physics_sections(df, out, every, results)
+            parts += physics_sections(df, out, every, results, ii, fits)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
                   "## Consolidation against N (Fig. 5)", "",

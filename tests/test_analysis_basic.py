@@ -84,6 +84,11 @@ def test_the_report_shows_missing_runs_as_missing_and_never_mixes_sample_sizes(t
     assert "| type 1 (P* = 0.01) | no | 300 |" not in text  # other sizes only where they have samples
     assert "| 1 / 4 |" in text  # one stage done of four planned
     assert "at N = 1400 after the full cycle to P* = 13.33 and back: missing (no finished cycle yet)" in text
+    # the glance at the top takes the paper's N only, with the same numbers as Table II
+    assert "| Phi, type 2 (P* = 0.01), with RR | 0.524 +- 0.008 | 0.530 | - | 1 | +0.006 (no combined error bar) | Table II |" in text
+    assert "| Phi, type 1 (P* = 0.01), without RR | 0.723 +- 0.001 | missing | - | 0 | missing | Table II |" in text
+    assert "| lambda of Eq. 11, mu_R/a = 0.005 | 0.194 +- 0.004 | missing | - | 0 | missing | Table III |" in text
+    assert text.index("## The paper's numbers at a glance") < text.index("## Table II")
     assert (tmp_path / "report" / "phi_vs_pressure.png").is_file()
 
 
@@ -115,3 +120,13 @@ def test_the_report_fits_eq11_to_a_consolidation_curve(tmp_path):
     phi0, phi0_err = (float(x) for x in cells[7].split("+-"))
     assert phi0 == pytest.approx(1 / (1 / 0.515 + 0.002), abs=6e-4) and 0 < phi0_err < 2e-3  # printed to 3 digits
     assert "| missing | 0 | 0 | missing |" in text  # no sample without RR
+    # the glance: the mean fit's parameters, those of the curves' truth (a uniform shift of 1/Phi moves Phi0 and Phi_max
+    # only), no deviation from the paper's Table III, whose values the truth has
+    glance = {c[1]: c for c in ([x.strip() for x in l.split("|")] for l in text.splitlines()) if len(c) > 7 and c[7] == "Table III"}
+    for quantity, value, tolerance in (("lambda", 0.194, 1e-3), ("alpha", 1.08, 0.01), ("P1*", 0.900, 0.01)):
+        cells = glance[f"{quantity} of Eq. 11, mu_R/a = 0.005"]
+        assert float(cells[3].split("+-")[0]) == pytest.approx(value, abs=tolerance)
+        assert cells[4] == "bootstrap over 2 samples" and cells[5] == "2"
+        assert cells[6].endswith(" sigma") and abs(float(cells[6].split()[0])) < 0.3
+    assert glance["lambda of Eq. 11, mu_R/a = 0.005"][3] == f"{lam:.3f} +- {lam_err:.3f}"  # Table III's mean row
+    assert glance["lambda of Eq. 11, mu_R/a = 0"][3] == "missing"
