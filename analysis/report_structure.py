@@ -134,7 +134,7 @@ def figure_displacement(df: pd.DataFrame, out: Path) -> list[str]:
 def figure_inverse_phi(df: pd.DataFrame, out: Path, paper) -> str | None:
     """1/Phi against ln P* on loading, with the fit of Eq. 11 (Fig. 11)."""
     sel = df[(df.kind == "type2") & (df.branch == "load")]
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    fig, ax = plt.subplots(figsize=(9.5, 4.6))
     drawn = False
     for sample, g in sel.groupby("sample"):
         mur = g.mur_over_a.iloc[0]
@@ -156,7 +156,7 @@ def figure_inverse_phi(df: pd.DataFrame, out: Path, paper) -> str | None:
     ax.set_xscale("log")
     ax.set_xlabel("P* (log scale)")
     ax.set_ylabel("1 / Phi")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.01, 1))  # beside the curves, not over them
     return plotting.save(fig, out / "inverse_phi.png")
 
 
