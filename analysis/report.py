@@ -509,11 +509,16 @@ def eq11_samples(df: pd.DataFrame, mur: float, p0: float) -> list[Eq11Sample]:
     return out
 
 
+def paper_n_fits(samples: list[Eq11Sample]) -> list[Eq11Sample]:
+    """The samples of the paper's N whose loading branch Eq. 11 fits: those the mean over samples takes."""
+    return [e for e in samples if e.fit is not None and e.n_disks == PAPER_N]
+
+
 def eq11_mean(fitted: list[Eq11Sample], p0: float) -> tuple[int, dict | None]:
     """Eq. 11 fitted to the mean 1/Phi of the samples of the paper's N with a fit, on the same pressures, with
     bootstrap errors over samples (consolidation.bootstrap_eq11): their count and the bootstrap's result (None under
     two samples, or if the fit did not converge)."""
-    paper_n = [(e.pts.p_star.values, e.pts.phi.values) for e in fitted if e.fit is not None and e.n_disks == PAPER_N]
+    paper_n = [(e.pts.p_star.values, e.pts.phi.values) for e in paper_n_fits(fitted)]
     same = [c for c in paper_n if len(c[0]) == len(paper_n[0][0]) and np.allclose(c[0], paper_n[0][0], rtol=1e-6)]
     if len(same) < 2:
         return len(same), None
@@ -556,7 +561,7 @@ def table_iii(fits: dict) -> str:
             lines.append(f"| mean of {count} samples | {mur:g} | | missing (the fit of Eq. 11 did not converge) | | | | | | {refs} |")
         elif b is not None:
             f, err = b["fit"], b["errors"]
-            points = len(next(e.pts for e in samples if e.fit is not None and e.n_disks == PAPER_N))
+            points = len(paper_n_fits(samples)[0].pts)
             lines.append(f"| mean of {count} samples (bootstrap, {b['resamples']} resamples) | {mur:g} | {points} | {f.lam:.3f} +- {err['lam']:.3f} | "
                          f"{f.alpha:.2f} +- {err['alpha']:.2f} | {f.p1:.3f} +- {err['p1']:.3f} | {f.phi0:.4f} +- {err['phi0']:.4f} | "
                          f"{f.phi_max:.4f} +- {err['phi_max']:.4f} | | {refs} |")
@@ -583,7 +588,7 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict) -> list[str]:
     lines.append(glance_row("Phi_max of the cycle to P* = 13.33 and back, type 2 with RR", *paper("Phi_max", "type 2 RR"), m, s,
                             "spread over samples", n, "Consolidation", 4))
     for mur, (samples, (count, b)) in fits.items():
-        fitted = [e for e in samples if e.fit is not None and e.n_disks == PAPER_N]
+        fitted = paper_n_fits(samples)
         if b is not None:
             f, err, bar, n = b["fit"], b["errors"], f"bootstrap over {count} samples", count
         elif len(fitted) == 1:
@@ -597,13 +602,13 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict) -> list[str]:
                     "Each section discusses its own numbers; the mean Eq. 11 fits take the samples of the same pressures."]
 
 
-def physics_sections(df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path, ii: list[dict], fits: dict) -> list[str]:
+def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path, ii: list[dict],
+                     fits: dict) -> list[str]:
     """The sections that compare the samples with the paper (every study but the numerical ones; the agitation table
     also takes the numerical studies' samples whose settings are all at their defaults, from all_studies; the first
     compressions rerun against I_a, results/one-step/).  A branch
-    (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools samples.  ii and
-    fits: table_ii_rows and table_iii_fits of the pooled samples, which the glance shares."""
-    every, df = df, df[df.source == ""]
+    (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools the samples of df,
+    every's rows without the branches.  ii and fits: table_ii_rows and table_iii_fits of df, which the glance shares."""
     parts = ["## Table II: solid fraction at the lowest pressure", "",
               "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
               "standard deviation; deviation in units of the combined error bars.", "", table_ii(ii), "",
@@ -703,7 +708,7 @@ def build(results: Path, out: Path) -> Path:
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:
-            parts += physics_sections(df, out, every, results, ii, fits)
+            parts += physics_sections(df, pooled, out, every, results, ii, fits)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
                   "## Consolidation against N (Fig. 5)", "",
