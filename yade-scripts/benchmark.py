@@ -23,10 +23,13 @@ three times (medians):
     its own pass over the interactions) in the same scene;
   - N, 4 N and 8 N (the state tiled 1, 2 x 2, 4 x 2 times; 1400, 5600, 11200 from the
     default state): steps and contact updates per second;
-  - one against two OpenMP threads, and two runs side by side against one (subprocesses);
+  - the 4 N packing with its disks added in tile order, shuffled, or along a Morton curve: whether the
+    order of the disks in memory matters;
+  - one against two OpenMP threads, and two runs side by side against one (subprocesses), at N and 4 N,
+    and a 4 N run beside an N run (the study's two lanes) against alone;
   - the share of an equilibrium check and of a state export in the time of a check interval;
   - LAMMPS (Debian's lammps: gran/hooke/history, fix enforce2d) on the same packing at the
-    same time step and stiffness, if its `lmp` is installed.
+    same time step and stiffness, at N, 4 N and 8 N, if its `lmp` is installed.
 Writes FOLDER/benchmark.json and benchmark.md (default results/benchmark).
 """
 from __future__ import annotations
@@ -86,6 +89,20 @@ def tiled(s: dict, nx: int, ny: int) -> dict:
     shifts = [(i * s["cell"][0], j * s["cell"][1]) for i in range(nx) for j in range(ny)]
     return dict(pos=np.concatenate([s["pos"] + d for d in shifts]), radius=np.tile(s["radius"], nx * ny), vel=np.tile(s["vel"], (nx * ny, 1)),
                 cell=s["cell"] * (nx, ny), meta=s["meta"])
+
+
+def reordered(s: dict, order: np.ndarray) -> dict:
+    """The same packing with its disks in another order (the order they are added to the scene, hence in memory)."""
+    return dict(s, pos=s["pos"][order], radius=s["radius"][order], vel=s["vel"][order])
+
+
+def morton_order(pos: np.ndarray, cell, bits: int = 10) -> np.ndarray:
+    """The disks' order along a Morton (Z) curve over the cell: neighbours in space mostly near in the order."""
+    q = np.clip((pos / np.asarray(cell, float) % 1.0 * (1 << bits)).astype(np.int64), 0, (1 << bits) - 1)
+    key = np.zeros(len(pos), np.int64)
+    for b in range(bits):  # interleave the bits of the x and y cells
+        key |= ((q[:, 0] >> b) & 1) << (2 * b) | ((q[:, 1] >> b) & 1) << (2 * b + 1)
+    return np.argsort(key, kind="stable")
 
 
 def build(s: dict, law_kind: str) -> None:
@@ -237,7 +254,7 @@ run {steps}
 
 
 #: the parts of the benchmark, in the order they run
-PARTS = ("law", "cell", "loop", "far", "stock", "damping", "sizes", "threads", "engines", "check", "lammps")
+PARTS = ("law", "cell", "loop", "far", "stock", "damping", "sizes", "order", "threads", "engines", "check", "lammps")
 
 #: the local damping of the "damping" part (Loading.quench_local_damping, as the quench-zeta table's ld0.7 rows)
 LOCAL_DAMPING = 0.7
@@ -297,6 +314,17 @@ def main(argv):
             sps, ups = rate(steps)
             res["sizes"][len(t["radius"])] = dict(steps_s=sps, contact_updates_s=ups)
             print(f"  N = {len(t['radius'])}: {sps:.0f} steps/s, {ups:.3g} contact updates/s", flush=True)
+    if "order" in parts:
+        print("the 4 N packing in tile order, shuffled and along a Morton curve ...", flush=True)
+        t = tiled(s, 2, 2)
+        orders = dict(tiles=np.arange(len(t["radius"])), shuffled=np.random.default_rng(1).permutation(len(t["radius"])),
+                      morton=morton_order(t["pos"], t["cell"]))
+        rates = {k: [] for k in orders}
+        for _ in range(3):  # alternated rounds
+            for k, o in orders.items():
+                build(reordered(t, o), "plugin")
+                rates[k].append(rate(max(300, a.steps // 4))[0])
+        res["order"] = dict(n=len(t["radius"]), **{k: statistics.median(v) for k, v in rates.items()})
     if "threads" in parts:
         print("threads and side-by-side runs (subprocesses) ...", flush=True)
         one = read_rate(subprocess_rate(state, 1, "1x1", a.steps))
@@ -305,14 +333,28 @@ def main(argv):
         big2 = read_rate(subprocess_rate(state, 2, "2x2", a.steps // 4))
         pair = [subprocess_rate(state, 1, "1x1", a.steps) for _ in range(2)]
         side = [read_rate(q) for q in pair]
+        big_pair = [subprocess_rate(state, 1, "2x2", a.steps // 4) for _ in range(2)]
+        big_side = [read_rate(q) for q in big_pair]
+        # 4 N beside N, as the study's two lanes run them: the N run has 16 times the steps, so that it outlasts the 4 N one
+        mixed = [subprocess_rate(state, 1, "2x2", a.steps // 4), subprocess_rate(state, 1, "1x1", 4 * a.steps)]
+        beside_small = read_rate(mixed[0])
+        mixed[1].kill()
+        mixed[1].wait()
         res["threads"] = dict(n1400_one=one, n1400_two=two, n1400_ratio=two / one, n5600_one=big1, n5600_two=big2, n5600_ratio=big2 / big1)  # N and 4 N
-        res["side_by_side"] = dict(alone=one, each=side, throughput_ratio=sum(side) / one)
+        res["side_by_side"] = dict(alone=one, each=side, throughput_ratio=sum(side) / one,
+                                   n5600_alone=big1, n5600_each=big_side, n5600_throughput_ratio=sum(big_side) / big1,
+                                   n5600_beside_n1400=beside_small, n5600_beside_n1400_ratio=beside_small / big1)
     if "engines" in parts:
         res["engines"] = engine_shares(s, a.steps)
     if "check" in parts:
         res["check_export"] = check_and_export_shares(s, Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"}))
     if "lammps" in parts:
         res["lammps"] = lammps(s, a.steps * 5, Path(a.out) / "lammps")
+        if res["lammps"] and "error" not in res["lammps"]:  # and at 4 N and 8 N, as the sizes part
+            res["lammps_sizes"] = {}
+            for nx, ny in ((2, 2), (4, 2)):
+                t = tiled(s, nx, ny)
+                res["lammps_sizes"][len(t["radius"])] = lammps(t, a.steps * 5 // (nx * ny), Path(a.out) / "lammps")
     if a.only:  # a partial run: printed, the committed figures left alone
         print(markdown(res))
         return
@@ -351,11 +393,19 @@ def markdown(r: dict) -> str:
                      f"YADE's stock ones, steps per second | {v['speedup']:.3f} ({v['a_steps_s']:.0f} against {v['b_steps_s']:.0f}) |")
     for n, v in r.get("sizes", {}).items():
         lines.append(f"| N = {n} | {v['steps_s']:.0f} steps/s, {v['contact_updates_s']:.3g} contact updates/s |")
+    if "order" in r:
+        o = r["order"]
+        lines.append(f"| N = {o['n']}, the disks in tile order / shuffled / along a Morton curve, steps per second | "
+                     f"{o['tiles']:.0f} / {o['shuffled']:.0f} / {o['morton']:.0f} |")
     th, sb = r.get("threads"), r.get("side_by_side")
     if th:
         lines += [f"| 2 threads / 1, N = {r['n']} | {th['n1400_ratio']:.2f} ({th['n1400_two']:.0f} against {th['n1400_one']:.0f} steps/s) |",
                   f"| 2 threads / 1, N = {4 * r['n']} | {th['n5600_ratio']:.2f} ({th['n5600_two']:.0f} against {th['n5600_one']:.0f} steps/s) |",
-                  f"| two runs side by side, total throughput / one alone | {sb['throughput_ratio']:.2f} |"]
+                  f"| two runs side by side, total throughput / one alone, N = {r['n']} | {sb['throughput_ratio']:.2f} |"]
+        if "n5600_throughput_ratio" in sb:
+            lines += [f"| two runs side by side, total throughput / one alone, N = {4 * r['n']} | {sb['n5600_throughput_ratio']:.2f} |",
+                      f"| N = {4 * r['n']} beside an N = {r['n']} run / alone, steps per second | {sb['n5600_beside_n1400_ratio']:.2f} "
+                      f"({sb['n5600_beside_n1400']:.0f} against {sb['n5600_alone']:.0f}) |"]
     ce = r.get("check_export")
     if ce:
         lines += [f"| equilibrium check, share of a check interval ({ce['check_interval_steps']} steps) | {100 * ce['check_share']:.2f} % |",
@@ -373,6 +423,10 @@ def markdown(r: dict) -> str:
             mine = r.get("stock", {}).get(r["n"], {}).get("a_steps_s") or r.get("sizes", {}).get(r["n"], {}).get("steps_s")
             ours = f"; ours (the plugin's engines, {mine:.0f}) / LAMMPS = {mine / lm['steps_s']:.2f}" if mine else ""
             lines.append(f"| LAMMPS gran/hooke/history, same packing, dt, K_N | {lm['steps_s']:.0f} steps/s{ours} |")
+            for n, v in r.get("lammps_sizes", {}).items():
+                mine = r.get("sizes", {}).get(n, {}).get("steps_s")
+                ours = f"; ours (the sizes part) / LAMMPS = {mine / v['steps_s']:.2f}" if mine and "steps_s" in v else ""
+                lines.append(f"| LAMMPS, the packing tiled to N = {n} | " + (f"{v['steps_s']:.0f} steps/s{ours} |" if "steps_s" in v else "failed |"))
     return "\n".join(lines) + "\n"
 
 
