@@ -576,9 +576,43 @@ def glance_row(quantity: str, ref: float, ref_pm: float | None, mean: float | No
             f"{error_bar if mean is not None and err is not None else '-'} | {samples} | {deviation(mean, err, ref, ref_pm)} | {where} |")
 
 
-def glance(ii: list[dict], df: pd.DataFrame, fits: dict) -> list[str]:
+def glance_eq8(eq8: list[dict]) -> list[str]:
+    """The glance's rows of Eq. 8 (z0*, K, beta of the cohesionless loading branches, structure.eq8_fits) at N = 1400."""
+    lines = []
+    for rr in (True, False):
+        fitted = [r["fit"] for r in eq8 if r["rr"] == rr and r["branch"] == "load" and r["n"] == PAPER_N and r["fit"] is not None]
+        for quantity, key, digits in (("z0*", "z0_star", 3), ("K", "k", 2), ("beta", "beta", 2)):
+            if len(fitted) == 1:
+                m, e, bar = fitted[0][key], fitted[0][f"{key}_err"], "the fit's standard error"
+            else:
+                m, e, _ = mean_std([f[key] for f in fitted])
+                bar = "spread over samples"
+            lines.append(glance_row(f"{quantity} of Eq. 8, cohesionless {'with' if rr else 'without'} RR, loading",
+                                    *paper(quantity, structure.eq8_case(rr, "load")), m, e, bar, len(fitted), "Eq. 8", digits))
+    return lines
+
+
+def glance_table_iv(iv: list[dict]) -> list[str]:
+    """The glance's rows of Table IV (structure.table_iv_changes: type 2 samples of N = 1400, mean and spread)."""
+    lines = []
+    for mur in (0.005, 0.5):
+        ref = structure.table_iv_reference(paper, mur)
+        changes = [r["changes"] for r in iv if r["mur"] == mur and r["n"] == PAPER_N and r["kind"] == "type2"]
+        for quantity, key, ref_value, scale, digits in (("dPhi (%)", "d_phi_pct", ref["dPhi_percent"], 1, 1),
+                                                        ("dz (%)", "d_z_pct", ref["dz_percent"], 1, 2),
+                                                        ("contacts destroyed (% of the initial)", "destroyed_frac", 100 * ref["destroyed_frac"], 100, 1),
+                                                        ("contacts created (% of the initial)", "created_frac", 100 * ref["created_frac"], 100, 1)):
+            m, e, _ = mean_std([scale * c[key] for c in changes])
+            lines.append(glance_row(f"{quantity} from P* = 0.177 to 0.237, type 2, mu_R/a = {mur:g}", ref_value, None, m, e,
+                                    "spread over samples", len(changes), "Table IV", digits))
+    return lines
+
+
+def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: list[dict]) -> list[str]:
     """The paper's headline numbers at its N = 1400 beside this work's, from the sections that compare them: Table II
-    (Phi at the lowest pressure), Phi_max of the full cycle (section III B) and the Eq. 11 fits of Table III."""
+    (Phi at the lowest pressure), Phi_max of the full cycle (section III B), the Eq. 11 fits of Table III, Eq. 8's fits
+    to the cohesionless loading branches (section III A) and Table IV's contact changes in type 2 samples.  ii, fits,
+    eq8 and iv: table_ii_rows, table_iii_fits, structure.eq8_fits and structure.table_iv_changes of df."""
     lines = ["| quantity | paper (N = 1400) | this work (N = 1400) | error bar | samples | deviation | section |",
              "|---|---|---|---|---|---|---|"]
     for r in (r for r in ii if r["n_disks"] == PAPER_N):
@@ -598,17 +632,20 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict) -> list[str]:
         for quantity, key, digits in (("lambda", "lam", 3), ("alpha", "alpha", 2), ("P1*", "p1", 3), ("Phi_max", "phi_max", 4)):
             lines.append(glance_row(f"{quantity} of Eq. 11, mu_R/a = {mur:g}", *paper(quantity, f"mu_R/a={mur:g}"),
                                     None if f is None else getattr(f, key), err.get(key), bar, n, "Table III", digits))
+    lines += glance_eq8(eq8) + glance_table_iv(iv)
     return lines + ["", "Deviation: in units of the combined error bars where both have one, else the plain difference. "
-                    "Each section discusses its own numbers; the mean Eq. 11 fits take the samples of the same pressures."]
+                    "Each section discusses its own numbers; the mean Eq. 11 fits take the samples of the same pressures; Table IV's "
+                    "changes are those of one pressure step, which vary much from sample to sample (its section)."]
 
 
 def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path, ii: list[dict],
-                     fits: dict) -> list[str]:
+                     fits: dict, eq8: list[dict], iv: list[dict]) -> list[str]:
     """The sections that compare the samples with the paper (every study but the numerical ones; the agitation table
     also takes the numerical studies' samples whose settings are all at their defaults, from all_studies; the first
     compressions rerun against I_a, results/one-step/).  A branch
     (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools the samples of df,
-    every's rows without the branches.  ii and fits: table_ii_rows and table_iii_fits of df, which the glance shares."""
+    every's rows without the branches.  ii, fits, eq8 and iv: table_ii_rows, table_iii_fits, structure.eq8_fits and
+    structure.table_iv_changes of df, which the glance shares."""
     parts = ["## Table II: solid fraction at the lowest pressure", "",
               "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
               "standard deviation; deviation in units of the combined error bars.", "", table_ii(ii), "",
@@ -628,7 +665,7 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
     inv = structure.figure_inverse_phi(df, out, paper)
     parts += ["## 1/Phi against ln P* with Eq. 11 (Fig. 11)", "", f"![1/Phi]({inv})" if inv else "missing (no type 2 loading state yet)", "",
               "## Cohesionless cycle (section III A) and Eq. 8", "", *structure.cohesionless_cycle(df), "",
-              *structure.table_eq8(df, paper), "",
+              *structure.table_eq8(eq8, paper), "",
               "## Moist tamping (section III E)", "", *structure.moist_tamping(every, paper), "",
               "Contacts whose forces no contact without adhesion bears, along the loading (forces.unbearable_without_adhesion: "
               "N >= 0, |T| <= mu N, |Gamma_R| <= mu_R N on the whole normal force N): what setting F0 to zero starts from.", "",
@@ -638,7 +675,7 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
               "Eq. 7 predicts with that state's bulk modulus (stiffness matrix); reloaded, Phi back at P_c* and past it. "
               "The paper: no density change below P_c*, and past it the direct curve again.", "",
               *structure.unloading_paths(every, out), "",
-              "## Table IV: contact changes from P* = 0.177 to 0.237", "", *structure.table_iv(df, paper), ""]
+              "## Table IV: contact changes from P* = 0.177 to 0.237", "", *structure.table_iv(iv, paper), ""]
     hist = structure.figure_history(df, out)
     parts += ["## Contact changes within that step (Fig. 28)", "",
               f"![contact history]({hist})" if hist else "missing (no recorded stage yet)", "",
@@ -689,6 +726,7 @@ def build(results: Path, out: Path) -> Path:
     one_step = ["## One pressure step against a numerical setting (the cell's mass and damping, the time step)", "", *numerics.one_step(results, out), ""]
     pooled = df[df.source == ""] if len(df) else df  # a branch (Loading.branch_of) shows in its own sections only
     ii, fits = (table_ii_rows(pooled), table_iii_fits(pooled)) if len(pooled) else ([], {})
+    eq8, iv = (structure.eq8_fits(pooled), structure.table_iv_changes(pooled)) if len(pooled) else ([], [])
     if every.empty:
         parts += ["No study under results/ yet.", "", *one_step]
     else:
@@ -696,7 +734,7 @@ def build(results: Path, out: Path) -> Path:
                   "Samples by study (the paper's series first; a stage under way is not counted done). "
                   "What each sample's remaining stages should cost: \"Work left\", at the end of the next section.", "",
                   standing(every, results), "",
-                  "## The paper's numbers at a glance", "", *glance(ii, pooled, fits), "",
+                  "## The paper's numbers at a glance", "", *glance(ii, pooled, fits, eq8, iv), "",
                   "## Samples and provenance", "", provenance(every), "",
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",
@@ -708,7 +746,7 @@ def build(results: Path, out: Path) -> Path:
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:
-            parts += physics_sections(df, pooled, out, every, results, ii, fits)
+            parts += physics_sections(df, pooled, out, every, results, ii, fits, eq8, iv)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
                   "## Consolidation against N (Fig. 5)", "",

@@ -63,28 +63,44 @@ def microstructure_table(g: pd.DataFrame) -> list[str]:
     return lines
 
 
-def table_iv(df: pd.DataFrame, paper) -> list[str]:
-    """Contact changes in the loading step P* 0.177 -> 0.237 (Table IV)."""
-    lines = ["| sample | mu_R/a | dPhi (%) | dz (%) | N(=) | N(-) | N(+) |", "|---|---|---|---|---|---|---|"]
+def table_iv_changes(df: pd.DataFrame) -> list[dict]:
+    """Contact changes in the loading step P* 0.177 -> 0.237 of each cohesive sample with mu_R/a = 0.005 or 0.5 that has
+    both states (Table IV): mur, sample, n, kind and contacts.changes' dict."""
+    rows = []
     for mur in (0.005, 0.5):
-        case = f"mu_R/a={mur:g} P* 0.177->0.237"
-        ref = {q: paper(q, case)[0] for q in ("dPhi_percent", "dz_percent", "N_maintained", "N_destroyed", "N_created")}
-        n0 = ref["N_maintained"] + ref["N_destroyed"]
-        lines.append(f"| paper (N = 1400) | {mur:g} | {ref['dPhi_percent']:.1f} | {ref['dz_percent']:.2f} | {ref['N_maintained']:.0f} ({100 * ref['N_maintained'] / n0:.1f} %) | "
-                     f"{ref['N_destroyed']:.0f} ({100 * ref['N_destroyed'] / n0:.1f} %) | {ref['N_created']:.0f} ({100 * ref['N_created'] / n0:.1f} %) |")
-        found = False
         for sample, g in df[(df.kind != "cohesionless") & (df.mur_over_a == mur)].groupby("sample"):
             a, b = (stage_at(g, p) for p in TABLE_IV_STEP)
             if a is None or b is None or not (state_path(a).is_file() and state_path(b).is_file()):
                 continue
-            found = True
-            c = contacts.changes(state_file.load(state_path(a)), state_file.load(state_path(b)))
-            lines.append(f"| {sample} (N = {g.n.iloc[0]}) | {mur:g} | {c['d_phi_pct']:.1f} | {c['d_z_pct']:.2f} | {c['maintained']} ({100 * c['maintained_frac']:.1f} %) | "
-                         f"{c['destroyed']} ({100 * c['destroyed_frac']:.1f} %) | {c['created']} ({100 * c['created_frac']:.1f} %) |")
+            rows.append(dict(mur=mur, sample=sample, n=int(g.n.iloc[0]), kind=g.kind.iloc[0],
+                             changes=contacts.changes(state_file.load(state_path(a)), state_file.load(state_path(b)))))
+    return rows
+
+
+def table_iv_reference(paper, mur: float) -> dict:
+    """The paper's Table IV row for mu_R/a = mur; the contact numbers also as fractions of the initial contacts."""
+    case = f"mu_R/a={mur:g} P* 0.177->0.237"
+    ref = {q: paper(q, case)[0] for q in ("dPhi_percent", "dz_percent", "N_maintained", "N_destroyed", "N_created")}
+    n0 = ref["N_maintained"] + ref["N_destroyed"]
+    return ref | {f"{k}_frac": ref[f"N_{k}"] / n0 for k in ("maintained", "destroyed", "created")}
+
+
+def table_iv(changes: list[dict], paper) -> list[str]:
+    """Table IV: the paper's rows and each sample's (table_iv_changes), with their differences."""
+    lines = ["| sample | mu_R/a | dPhi (%) | dz (%) | N(=) | N(-) | N(+) |", "|---|---|---|---|---|---|---|"]
+    for mur in (0.005, 0.5):
+        ref = table_iv_reference(paper, mur)
+        lines.append(f"| paper (N = 1400) | {mur:g} | {ref['dPhi_percent']:.1f} | {ref['dz_percent']:.2f} | "
+                     + " | ".join(f"{ref[f'N_{k}']:.0f} ({100 * ref[f'{k}_frac']:.1f} %)" for k in ("maintained", "destroyed", "created")) + " |")
+        rows = [r for r in changes if r["mur"] == mur]
+        for r in rows:
+            c = r["changes"]
+            lines.append(f"| {r['sample']} (N = {r['n']}) | {mur:g} | {c['d_phi_pct']:.1f} | {c['d_z_pct']:.2f} | "
+                         + " | ".join(f"{c[k]} ({100 * c[f'{k}_frac']:.1f} %)" for k in ("maintained", "destroyed", "created")) + " |")
             diff = [c["d_phi_pct"] - ref["dPhi_percent"], c["d_z_pct"] - ref["dz_percent"]]
-            diff += [100 * (c[f"{k}_frac"] - ref[f"N_{k}"] / n0) for k in ("maintained", "destroyed", "created")]
+            diff += [100 * (c[f"{k}_frac"] - ref[f"{k}_frac"]) for k in ("maintained", "destroyed", "created")]
             lines.append(f"| difference (this - paper) | | {diff[0]:+.1f} | {diff[1]:+.2f} | {diff[2]:+.1f} points | {diff[3]:+.1f} points | {diff[4]:+.1f} points |")
-        if not found:
+        if not rows:
             lines.append(f"| missing (no sample with both states) | {mur:g} | | | | | |")
     return lines + ["", "Differences are plain differences (the paper gives no error bars for Table IV); fractions are of the initial "
                     "contacts, contacts only (distant attractions left out)."]
@@ -160,28 +176,43 @@ def figure_inverse_phi(df: pd.DataFrame, out: Path, paper) -> str | None:
     return plotting.save(fig, out / "inverse_phi.png")
 
 
-def table_eq8(df: pd.DataFrame, paper) -> list[str]:
-    """Eq. 8 fitted to z*(P/K_N) of each cohesionless sample, loading and unloading branches."""
-    lines = ["| sample | branch | points | z0* | K | beta | paper z0* | paper K | paper beta |", "|---|---|---|---|---|---|---|---|---|"]
+def eq8_fits(df: pd.DataFrame) -> list[dict]:
+    """Eq. 8 fitted to z*(P/K_N) of each cohesionless sample, loading and unloading branches: sample, n, rr, branch,
+    points, fit (coordination.fit_eq8's dict, None if not fitted) and why not ("" if fitted)."""
+    rows = []
     for sample, g in df[df.kind == "cohesionless"].groupby("sample"):
-        rr = "RR" if g.rr.iloc[0] else "noRR"
-        for branch, word in (("load", "load"), ("unload", "unload")):
-            pts = []
-            for _, r in g[g.branch == branch].iterrows():
-                if state_path(r).is_file():
-                    pts.append((r.p_over_kn, coordination.backbone(state_file.load(state_path(r)), f1_of(r))["z_star"]))
-            refs = " | ".join(f"{v:.3g}" + (f" +- {e:.2g}" if e else "") for v, e in (paper(q, f"cohesionless {rr} {word}") for q in ("z0*", "K", "beta")))
+        for branch in ("load", "unload"):
+            pts = [(r.p_over_kn, coordination.backbone(state_file.load(state_path(r)), f1_of(r))["z_star"])
+                   for _, r in g[g.branch == branch].iterrows() if state_path(r).is_file()]
+            row = dict(sample=sample, n=int(g.n.iloc[0]), rr=bool(g.rr.iloc[0]), branch=branch, points=len(pts), fit=None, why="")
             if len(pts) < 5:
-                lines.append(f"| {sample} | {branch} | {len(pts)} | missing (fewer than 5 states) | | | {refs} |")
-                continue
-            p, z = np.array(pts).T
-            try:
-                f = coordination.fit_eq8(p, z)
-            except RuntimeError:
-                lines.append(f"| {sample} | {branch} | {len(pts)} | fit did not converge | | | {refs} |")
-                continue
-            lines.append(f"| {sample} | {branch} | {len(pts)} | {f['z0_star']:.3f} +- {f['z0_star_err']:.3f} | {f['k']:.2f} +- {f['k_err']:.2f} | "
-                         f"{f['beta']:.2f} +- {f['beta_err']:.2f} | {refs} |")
+                row["why"] = "missing (fewer than 5 states)"
+            else:
+                try:
+                    row["fit"] = coordination.fit_eq8(*np.array(pts).T)
+                except RuntimeError:
+                    row["why"] = "fit did not converge"
+            rows.append(row)
+    return rows
+
+
+def eq8_case(rr: bool, branch: str) -> str:
+    """The case name of the paper's Eq. 8 values (paper_values.csv)."""
+    return f"cohesionless {'RR' if rr else 'noRR'} {branch}"
+
+
+def table_eq8(fits: list[dict], paper) -> list[str]:
+    """Eq. 8's fits of each cohesionless sample (eq8_fits) beside the paper's."""
+    lines = ["| sample | branch | points | z0* | K | beta | paper z0* | paper K | paper beta |", "|---|---|---|---|---|---|---|---|---|"]
+    for r in fits:
+        refs = " | ".join(f"{v:.3g}" + (f" +- {e:.2g}" if e else "") for v, e in (paper(q, eq8_case(r["rr"], r["branch"])) for q in ("z0*", "K", "beta")))
+        head = f"| {r['sample']} | {r['branch']} | {r['points']} |"
+        if r["fit"] is None:
+            lines.append(f"{head} {r['why']} | | | {refs} |")
+            continue
+        f = r["fit"]
+        lines.append(f"{head} {f['z0_star']:.3f} +- {f['z0_star_err']:.3f} | {f['k']:.2f} +- {f['k_err']:.2f} | "
+                     f"{f['beta']:.2f} +- {f['beta_err']:.2f} | {refs} |")
     return lines if len(lines) > 2 else lines + ["| missing (no cohesionless sample yet) | | | | | | | | |"]
 
 

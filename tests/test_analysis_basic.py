@@ -130,3 +130,24 @@ def test_the_report_fits_eq11_to_a_consolidation_curve(tmp_path):
         assert cells[6].endswith(" sigma") and abs(float(cells[6].split()[0])) < 0.3
     assert glance["lambda of Eq. 11, mu_R/a = 0.005"][3] == f"{lam:.3f} +- {lam_err:.3f}"  # Table III's mean row
     assert glance["lambda of Eq. 11, mu_R/a = 0"][3] == "missing"
+
+
+def test_the_glance_averages_eq8_over_the_cohesionless_samples_of_the_paper_n():
+    """Two samples whose z*(P/K_N) follow Eq. 8 with the paper's with-RR loading values, plus a small noise: the
+    glance's mean fits are those values; a sample of another N and one not fitted are left out."""
+    p = 1e-5 * 10 ** (np.arange(18) / 8)
+    truth = dict(z0_star=3.031, k=3.5, beta=0.34)
+    rng = np.random.default_rng(3)
+    fits = [coordination.fit_eq8(p, coordination.eq8(p, *truth.values()) + rng.normal(0, 1e-4, len(p))) for _ in range(2)]
+    eq8 = [dict(sample=f"freeRR-s{k}", n=1400, rr=True, branch="load", points=len(p), fit=f, why="") for k, f in enumerate(fits)]
+    eq8 += [dict(sample="freeRR-small", n=300, rr=True, branch="load", points=len(p), fit=dict(z0_star=9.0, k=9.0, beta=9.0), why=""),
+            dict(sample="freeRR-s9", n=1400, rr=True, branch="load", points=3, fit=None, why="missing (fewer than 5 states)")]
+    rows = {c[1]: c for c in ([x.strip() for x in l.split("|")] for l in report.glance([], pd.DataFrame(), {}, eq8, [])) if len(c) > 7}
+    for quantity, key, tolerance in (("z0*", "z0_star", 1e-3), ("K", "k", 0.05), ("beta", "beta", 0.01)):
+        cells = rows[f"{quantity} of Eq. 8, cohesionless with RR, loading"]
+        mean, spread = (float(x) for x in cells[3].split("+-"))
+        assert mean == pytest.approx(truth[key], abs=tolerance)
+        assert spread == pytest.approx(abs(fits[0][key] - fits[1][key]) / np.sqrt(2), abs=10 ** -(2 if key != "z0_star" else 3))
+        assert cells[4] == "spread over samples" and cells[5] == "2"
+    assert rows["z0* of Eq. 8, cohesionless without RR, loading"][3] == "missing"
+    assert rows["dPhi (%) from P* = 0.177 to 0.237, type 2, mu_R/a = 0.005"][3] == "missing"

@@ -43,6 +43,11 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
     text = report.build(tmp_path, out).read_text()
     assert f"| t2RR (N = 1400) | 0.005 | 2.0 | {100 * (68 / 72 - 1):.2f} | 68 (94.4 %) | 4 (5.6 %) | 0 (0.0 %) |" in text
     assert "| difference (this - paper) | | -1.2 |" in text  # 2.0 % against the paper's 3.2 %
+    # the glance: the one type 2 sample's changes beside the paper's, destroyed as a share of the initial contacts
+    d_phi = 100 * (0.99**-2 - 1) - 3.2  # the cell shrunk by 1 % each way, against the paper's 3.2 %
+    assert f"| dPhi (%) from P* = 0.177 to 0.237, type 2, mu_R/a = 0.005 | 3.2 | 2.0 | - | 1 | {d_phi:+.3f} (no combined error bar) | Table IV |" in text
+    destroyed = 100 * 4 / 72 - 100 * 112 / (2084 + 112)
+    assert f"| contacts destroyed (% of the initial) from P* = 0.177 to 0.237, type 2, mu_R/a = 0.005 | 5.1 | 5.6 | - | 1 | {destroyed:+.3f} (no" in text
     assert (out / "displacement_t2RR.png").is_file() and (out / "contact_history.png").is_file()
     assert "rms non-affine 0.0000 a; contacts maintained 94.4 %" in text  # a homogeneous compression is all affine
     stages = (out / report.STAGES_FILE).read_text()  # the appendix: each sample's stages and microstructure
