@@ -713,6 +713,12 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
 
 
 def build(results: Path, out: Path) -> Path:
+    """Write out/report.md, its appendix and its figures from the runs under results; the path of report.md."""
+    with state_file.cached():  # the sections read each state file in turn: read once
+        return write(results, out)
+
+
+def write(results: Path, out: Path) -> Path:
     out.mkdir(parents=True, exist_ok=True)
     every = load_samples(results)
     # the numerical studies (issue 6) push parameters to their ends: only their own sections show them; a sample that

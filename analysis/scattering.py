@@ -28,18 +28,28 @@ def grid_shape(cell, spacing: float) -> tuple[int, int]:
 
 
 def indicator(pos, radius, cell, spacing: float, dilation: float = 0.0) -> np.ndarray:
-    """chi on the grid (m1, m2) of pixel centres, periodic; disks grown by `dilation` if asked."""
+    """chi on the grid (m1, m2) of pixel centres, periodic; disks grown by `dilation` if asked.
+
+    A pixel is inside a disk of centre (x, y) and radius r when ((i + 1/2) h1 - x)^2 + ((j + 1/2) h2 - y)^2 <= r^2.
+    All disks at once, pixel (i0 + a, j0 + b) of each disk's bounding box for each offset (a, b), (i0, j0) the box's
+    corner: a loop over the box's pixels, not over the disks."""
     m1, m2 = grid_shape(cell, spacing)
     h1, h2 = cell[0] / m1, cell[1] / m2
     chi = np.zeros((m1, m2), dtype=bool)
-    for (x, y), r in zip(pos, radius + dilation):
-        i = np.arange(int(np.floor((x - r) / h1)), int(np.ceil((x + r) / h1)) + 1)
-        j = np.arange(int(np.floor((y - r) / h2)), int(np.ceil((y + r) / h2)) + 1)
-        dx = (i + 0.5) * h1 - x
-        dy = (j + 0.5) * h2 - y
-        inside = dx[:, None] ** 2 + dy[None, :] ** 2 <= r * r
-        ii, jj = np.nonzero(inside)
-        chi[i[ii] % m1, j[jj] % m2] = True
+    pos = np.asarray(pos, dtype=float)
+    x, y, r = pos[:, 0], pos[:, 1], np.asarray(radius, dtype=float) + dilation
+    if len(r) == 0:
+        return chi
+    i0, j0 = np.floor((x - r) / h1).astype(np.int64), np.floor((y - r) / h2).astype(np.int64)
+    n1 = int((np.ceil((x + r) / h1) - i0).max()) + 1  # the largest box, in pixels
+    n2 = int((np.ceil((y + r) / h2) - j0).max()) + 1
+    for a in range(n1):
+        i = i0 + a
+        dx2 = ((i + 0.5) * h1 - x) ** 2
+        for b in range(n2):
+            j = j0 + b
+            inside = dx2 + ((j + 0.5) * h2 - y) ** 2 <= r * r
+            chi[i[inside] % m1, j[inside] % m2] = True
     return chi
 
 

@@ -6,6 +6,8 @@ disk of each pair, normal forces are positive in compression.
 from __future__ import annotations
 
 import json
+from collections import OrderedDict
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -57,14 +59,55 @@ class State:
         return f
 
 
+#: the most bytes of arrays that load() keeps within `cached()`
+CACHE_BYTES = 1 << 30
+_cache: OrderedDict | None = None  # within cached(): (resolved path, mtime in ns, size) -> (State, bytes of its arrays)
+_cached_bytes = 0
+_cache_limit = CACHE_BYTES
+
+
+@contextmanager
+def cached(max_bytes: int = CACHE_BYTES):
+    """Within it, load() keeps the States it reads (up to max_bytes of arrays in all, the least recently read dropped
+    first) and hands one out again while its file's size and modification time stay the same: for a pass over files
+    that do not change meanwhile, such as the report's, which reads each state file in several sections.  Nested, the
+    outer one's cache serves."""
+    global _cache, _cached_bytes, _cache_limit
+    if _cache is not None:
+        yield
+        return
+    _cache, _cached_bytes, _cache_limit = OrderedDict(), 0, max_bytes
+    try:
+        yield
+    finally:
+        _cache, _cached_bytes = None, 0
+
+
 def load(path) -> State:
+    """The state in file `path`, its arrays read-only (within cached(), the same State may be handed out again)."""
+    global _cached_bytes
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"no state file {path}")
+    key = None
+    if _cache is not None:
+        stat = path.stat()
+        key = (str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+        if key in _cache:
+            _cache.move_to_end(key)
+            return _cache[key][0]
     with np.load(path, allow_pickle=False) as z:
         missing = [f for f in FIELDS if f not in z.files]
         if missing:
             raise ValueError(f"{path} is not a state file: missing {', '.join(missing)}")
         arrays = {f: z[f] for f in FIELDS + OPTIONAL if f in z.files}
         meta = json.loads(str(z["meta"])) if "meta" in z.files else {}
-    return State(arrays, meta)
+    for a in arrays.values():
+        a.flags.writeable = False
+    s = State(arrays, meta)
+    if key is not None:
+        _cache[key] = (s, sum(a.nbytes for a in arrays.values()))
+        _cached_bytes += _cache[key][1]
+        while _cached_bytes > _cache_limit and len(_cache) > 1:
+            _cached_bytes -= _cache.popitem(last=False)[1][1]
+    return s

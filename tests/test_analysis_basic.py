@@ -151,3 +151,36 @@ def test_the_glance_averages_eq8_over_the_cohesionless_samples_of_the_paper_n():
         assert cells[4] == "spread over samples" and cells[5] == "2"
     assert rows["z0* of Eq. 8, cohesionless without RR, loading"][3] == "missing"
     assert rows["dPhi (%) from P* = 0.177 to 0.237, type 2, mu_R/a = 0.005"][3] == "missing"
+
+
+def test_within_cached_a_state_file_is_read_once_and_again_once_rewritten(tmp_path):
+    """state.cached: the report's sections share one read of each file; a file rewritten since is read anew, and
+    the arrays handed out are read-only, so that no section can change what the next one reads."""
+    import os
+
+    import state
+    from synthetic import lattice_state, save
+
+    path = tmp_path / "s.npz"
+    a = lattice_state(n_side=4)
+    save(a, path)
+    assert state.load(path) is not state.load(path)  # outside cached(): read each time
+    with state.cached():
+        first = state.load(path)
+        assert state.load(path) is first
+        with pytest.raises(ValueError):
+            first.pos[0, 0] = 1.0
+        save(State(dict(a.arrays, pos=a.pos + 0.25), a.meta), path)
+        os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 10**9))  # past the clock's granularity
+        again = state.load(path)
+        assert again is not first and np.allclose(again.pos, a.pos + 0.25)
+        with state.cached(max_bytes=0):  # nested: the outer cache serves
+            assert state.load(path) is again
+    with state.cached(max_bytes=1):  # room for the last one read only
+        state.load(path)
+        other = tmp_path / "t.npz"
+        save(a, other)
+        kept = state.load(other)
+        assert state.load(other) is kept
+        state.load(path)  # drops other's
+        assert state.load(other) is not kept
