@@ -2,6 +2,7 @@
 steps and one-core hours, estimated from the finished samples' like stages (work_left)."""
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -75,7 +76,8 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
     from their N to its by N^STEPS_EXPONENT and counted in steps of the sample's own time step (that of its stages
     done, the references' if none: a large K_R takes a shorter one), each step at the cost of a reference's step of
     one disk times N, over the sample's own speed against the references' (step_speed, on the stages both have
-    done: a reference run on an older build or a busier machine counts at the sample's pace; 1 if none).  With the
+    done, the steps of its stage under way included: a reference run on an older build or a busier machine counts at
+    the sample's pace; 1 if none).  With the
     references' time step this is their stage's steps times (N / N_ref)^STEPS_EXPONENT and wall time times
     (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole.  A sample another replaces
     (samples.superseded) is listed apart, with no work left counted; so are the rows not started with no twin."""
@@ -85,9 +87,10 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
                 and default_numerics(parameters(folder))]
     keys = {id(f): [stage_key(st) for st in f.stage] for f in finished}  # each reference stage's key, once
 
-    def estimate(case: dict, left: list[str], g: pd.DataFrame | None) -> tuple[float, float, int, set, float, int]:
+    def estimate(case: dict, left: list[str], g: pd.DataFrame | None, under_way: dict | None = None) -> tuple[float, float, int, set, float, int]:
         """(steps, wall time [s], stages with no reference, references used, speed, stages the speed is measured on)
-        of the stages `left` of a sample of `case` whose stages done are g (None: none)."""
+        of the stages `left` of a sample of `case` whose stages done are g (None: none) and whose stage under way has
+        made the steps of under_way (its last pause's progress.json: stage, steps, wall_time_s, sim_time; None: none)."""
         n, pools = case["n"], reference_samples(case, finished)
 
         def refs(name):  # (sample, steps, wall time, N, simulated time) of the first pool's stages like `name`
@@ -100,8 +103,12 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
             return []
 
         own = [] if g is None else [(row.steps, row.wall_time_s, n, [r[1:4] for r in refs(row.stage)]) for row in g.itertuples()]
+        if under_way and under_way["steps"] > 0:  # the steps of a stage under way cost what they cost
+            own.append((under_way["steps"], under_way["wall_time_s"], n, [r[1:4] for r in refs(under_way["stage"])]))
         speed, shared = step_speed([o for o in own if o[3]])
-        dt = g.sim_time.sum() / g.steps.sum() if g is not None else None  # its time step (K_R may make it another)
+        steps_done = (0 if g is None else g.steps.sum()) + (under_way["steps"] if under_way else 0)
+        time_done = (0 if g is None else g.sim_time.sum()) + (under_way["sim_time"] if under_way else 0)
+        dt = time_done / steps_done if steps_done else None  # its time step (K_R may make it another)
         steps = wall = 0.0
         unknown, used = 0, set()
         for name in left:
@@ -121,9 +128,9 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
              "wall time left, one core [h] | stages with no reference |", "|---|---|---|---|---|---|---|---|---|"]
     total, total_unstarted, replaced, no_plan = 0.0, 0.0, [], []
 
-    def add(study: str, sample: str, case: dict, left: list[str], n_planned: int, g: pd.DataFrame | None) -> float:
+    def add(study: str, sample: str, case: dict, left: list[str], n_planned: int, g: pd.DataFrame | None, under_way: dict | None = None) -> float:
         """A row of the table for the stages `left` (of n_planned) of a sample: its wall time left [s]."""
-        steps, wall, unknown, used, speed, shared = estimate(case, left, g)
+        steps, wall, unknown, used, speed, shared = estimate(case, left, g, under_way)
         pace = f"{speed:.2f} ({shared})" if shared else "none done: 1"
         lines.append(f"| {study} | {sample} | {case['n']} | {len(left)} of {n_planned} | {', '.join(sorted(used)) or 'none'} | {pace} | "
                      f"{steps / 1e6:.1f} | {wall / 3600:.1f} | {unknown} |")
@@ -138,7 +145,11 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
         if (why := superseded(folder)) is not None:
             replaced.append(f"- {folder.parent.name} / {folder.name} ({len(left)} of {len(names)} stages left): superseded, {why}")
             continue
-        total += add(folder.parent.name, folder.name, case_of(parameters(folder)), left, len(names), g)
+        progress = folder / "progress.json"
+        under_way = json.loads(progress.read_text()) if progress.is_file() else None
+        if under_way is not None and under_way["stage"] in done:  # a stage finished since: its row counts it
+            under_way = None
+        total += add(folder.parent.name, folder.name, case_of(parameters(folder)), left, len(names), g, under_way)
     current = [f for f in planned if superseded(f) is None]  # the programs a row not started would run
     for study, (_, rows) in unstarted_rows(results, tables).items():
         for row in rows:

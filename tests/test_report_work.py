@@ -81,3 +81,28 @@ def test_a_stage_the_samples_of_its_own_rr_lack_is_estimated_from_the_samples_of
     lines = work.work_left(load_samples(tmp_path), tmp_path, tmp_path / "tables")
     large = next(l for l in lines if l.startswith("| series | large |")).split(" | ")
     assert large[4] == "main, short-large" and float(large[6]) == 4.0 and large[8].rstrip(" |") == "0"
+
+
+def test_the_steps_of_a_stage_under_way_give_the_samples_speed(tmp_path):
+    """A sample with no stage done, paused in its first stage at half the reference's speed (progress.json): its
+    speed is 0.5, measured on that stage, and its two stages left cost twice the reference's wall time; the time
+    step is the pause's (the reference's here, so the steps are the reference's)."""
+    names, cost = ["00-load-p0.01", "01-load-p0.01334"], {"00-load-p0.01": (1e6, 1000.0), "01-load-p0.01334": (2e6, 2000.0)}
+    for name, done in (("ref", names), ("paused", [])):
+        rows = [dict(summary_row(st, float(st.split("-p")[1]), 0.5), steps=cost[st][0], wall_time_s=cost[st][1], sim_time=cost[st][0] * 1e-4)
+                for st in done]
+        folder = tmp_path / "series" / name
+        write_sample(folder, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=100, seed=len(done)), rows, {})
+        (folder / "stages.json").write_text(json.dumps([dict(stage=st) for st in names]))
+        if not done:
+            (folder / "summary.csv").unlink()
+    progress = dict(stage="00-load-p0.01", steps=2e5, sim_time=2e5 * 1e-4, wall_time_s=400.0)  # 500 steps/s against 1000
+    (tmp_path / "series" / "paused" / "progress.json").write_text(json.dumps(progress))
+    (tmp_path / "tables").mkdir()
+    lines = work.work_left(load_samples(tmp_path), tmp_path, tmp_path / "tables")
+    row = next(l for l in lines if l.startswith("| series | paused |")).split(" | ")
+    assert row[4:8] == ["ref", "0.50 (1)", "3.0", f"{2 * 3000 / 3600:.1f}"]
+    (tmp_path / "series" / "paused" / "progress.json").unlink()  # without it: the reference's speed
+    lines = work.work_left(load_samples(tmp_path), tmp_path, tmp_path / "tables")
+    row = next(l for l in lines if l.startswith("| series | paused |")).split(" | ")
+    assert row[4:8] == ["ref", "none done: 1", "3.0", f"{3000 / 3600:.1f}"]
