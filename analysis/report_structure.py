@@ -107,8 +107,9 @@ def table_iv(changes: list[dict], paper) -> list[str]:
 
 
 def figure_history(df: pd.DataFrame, out: Path) -> str | None:
-    """x+ and x- between records 0.16 T0 apart against the relative density increase (Fig. 28)."""
-    fig, ax = plt.subplots(figsize=(6, 4.2))
+    """x+ and x- between records 0.16 T0 apart against the relative density increase (Fig. 28): one panel each, a
+    colour per sample, the legend beside them."""
+    fig, (ax_plus, ax_minus) = plt.subplots(1, 2, figsize=(12, 4.6), sharey=True)
     drawn = False
     for sample, g in df.groupby("sample"):
         for _, r in g[g.branch == "load"].iterrows():
@@ -116,16 +117,21 @@ def figure_history(df: pd.DataFrame, out: Path) -> str | None:
             if not p.is_file():
                 continue
             h = contacts.history_rates(p)
-            line, = ax.plot(100 * h.rel_density, h.x_plus, "s", ms=3, label=f"{sample} x+ ({r.stage})")
-            ax.plot(100 * h.rel_density, h.x_minus, "^--", ms=3, lw=0.6, color=line.get_color(), mfc="none", label=f"{sample} x-")
+            table_iv_end = stage_at(g, TABLE_IV_STEP[1])
+            step = "" if table_iv_end is not None and r.stage == table_iv_end.stage else f", {r.stage}"
+            line, = ax_plus.plot(100 * h.rel_density, h.x_plus, "s", ms=2, label=f"{sample} (mu_R/a = {r.mur_over_a:g}{step})")
+            ax_minus.plot(100 * h.rel_density, h.x_minus, "^", ms=2, color=line.get_color(), mfc="none")
             drawn = True
     if not drawn:
         plt.close(fig)
         return None
-    ax.set_xlabel("relative density increase (Phi / Phi_start - 1) [%]")
-    ax.set_ylabel("contacts gained x+ / lost x- since the previous record")
-    ax.set_yscale("symlog", linthresh=1e-3)
-    ax.legend(fontsize=7)
+    for ax, what in ((ax_plus, "gained, x+"), (ax_minus, "lost, x-")):
+        ax.set_xlabel("relative density increase (Phi / Phi_start - 1) [%]")
+        ax.set_title(f"contacts {what}")
+        ax.set_yscale("symlog", linthresh=1e-3)
+    ax_plus.set_ylabel("share of the previous record's contacts")
+    fig.suptitle(f"Fig. 28: records 0.16 T0 apart in the loading step P* = {TABLE_IV_STEP[0]:.3g} to {TABLE_IV_STEP[1]:.3g}", fontsize=10)
+    ax_minus.legend(*ax_plus.get_legend_handles_labels(), fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0)
     return plotting.save(fig, out / "contact_history.png")
 
 
