@@ -112,12 +112,12 @@ def figure_history(df: pd.DataFrame, out: Path) -> str | None:
     fig, (ax_plus, ax_minus) = plt.subplots(1, 2, figsize=(12, 4.6), sharey=True)
     drawn = False
     for sample, g in df.groupby("sample"):
+        table_iv_end = stage_at(g, TABLE_IV_STEP[1])  # the stage recorded as a rule: named only if another
         for _, r in g[g.branch == "load"].iterrows():
             p = Path(r.folder) / "states" / f"{r.stage}.history.npz"
             if not p.is_file():
                 continue
             h = contacts.history_rates(p)
-            table_iv_end = stage_at(g, TABLE_IV_STEP[1])
             step = "" if table_iv_end is not None and r.stage == table_iv_end.stage else f", {r.stage}"
             line, = ax_plus.plot(100 * h.rel_density, h.x_plus, "s", ms=2, label=f"{sample} (mu_R/a = {r.mur_over_a:g}{step})")
             ax_minus.plot(100 * h.rel_density, h.x_minus, "^", ms=2, color=line.get_color(), mfc="none")
