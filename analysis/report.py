@@ -485,6 +485,10 @@ class Eq11Sample:
     why: str = ""
 
 
+#: the fewest loading states from P0* on that Eq. 11 (four parameters) is fitted to, alone or in a mean
+EQ11_MIN_POINTS = 8
+
+
 def eq11_samples(df: pd.DataFrame, mur: float, p0: float) -> list[Eq11Sample]:
     """Eq. 11 fitted to the loading branch of each type 2 sample of this mu_R/a, from P0* on (Table III)."""
     loads = df[(df.kind == "type2") & (df.branch == "load") & df.main_prep & (df.mur_over_a == mur)] if len(df) else df
@@ -493,8 +497,8 @@ def eq11_samples(df: pd.DataFrame, mur: float, p0: float) -> list[Eq11Sample]:
         n_disks = int(g.n.iloc[0])
         label = sample if n_disks == PAPER_N else f"{sample} (N = {n_disks})"
         pts = g[g.p_star >= p0 * (1 - 1e-3)]
-        if len(pts) < 8:
-            out.append(Eq11Sample(label, n_disks, pts, None, f"missing (fewer than 8 loading states above P0* = {p0:g})"))
+        if len(pts) < EQ11_MIN_POINTS:
+            out.append(Eq11Sample(label, n_disks, pts, None, f"missing (fewer than {EQ11_MIN_POINTS} loading states above P0* = {p0:g})"))
             continue
         try:
             f = consolidation.fit_eq11(pts.p_star.values, pts.phi.values, p0)
@@ -502,28 +506,35 @@ def eq11_samples(df: pd.DataFrame, mur: float, p0: float) -> list[Eq11Sample]:
             out.append(Eq11Sample(label, n_disks, pts, None, "missing (the fit of Eq. 11 did not converge)"))
             continue
         if not f.determined:
-            out.append(Eq11Sample(label, n_disks, pts, None, f"undetermined (loading states up to P* = {pts.p_star.max():.3g} only: "
-                                  "Eq. 11's P1*, alpha and Phi_max are not constrained yet)"))
+            out.append(Eq11Sample(label, n_disks, pts, None, f"undetermined (loading states up to P* = {pts.p_star.max():.3g}: "
+                                  f"the fit leaves P1*, alpha and Phi_max free, P1* = {f.p1:.2g} +- {f.errors['p1']:.2g})"))
             continue
         out.append(Eq11Sample(label, n_disks, pts, f))
     return out
 
 
 def paper_n_fits(samples: list[Eq11Sample]) -> list[Eq11Sample]:
-    """The samples of the paper's N whose loading branch Eq. 11 fits: those the mean over samples takes."""
+    """The samples of the paper's N whose loading branch Eq. 11 fits on its own."""
     return [e for e in samples if e.fit is not None and e.n_disks == PAPER_N]
 
 
-def eq11_mean(fitted: list[Eq11Sample], p0: float) -> tuple[int, dict | None]:
-    """Eq. 11 fitted to the mean 1/Phi of the samples of the paper's N with a fit, on the same pressures, with
-    bootstrap errors over samples (consolidation.bootstrap_eq11): their count and the bootstrap's result (None under
-    two samples, or if the fit did not converge)."""
-    paper_n = [(e.pts.p_star.values, e.pts.phi.values) for e in paper_n_fits(fitted)]
-    same = [c for c in paper_n if len(c[0]) == len(paper_n[0][0]) and np.allclose(c[0], paper_n[0][0], rtol=1e-6)]
+def eq11_mean(samples: list[Eq11Sample], p0: float) -> tuple[int, dict | None]:
+    """Eq. 11 fitted to the mean 1/Phi of the samples of the paper's N, with bootstrap errors over samples
+    (consolidation.bootstrap_eq11): their count and the bootstrap's result, with the number of pressures in its
+    "points" (None under two samples, or if the fit did not converge).
+
+    The mean takes every sample whose loading branch has the most pressures of them all (a sample still under way,
+    with fewer, waits), whether or not Eq. 11 fits it alone: the paper averages over all available samples (end of
+    section II C), and leaving out those whose own fit is undetermined would choose the samples by their curves."""
+    branches = [(e.pts.p_star.values, e.pts.phi.values) for e in samples if e.n_disks == PAPER_N and len(e.pts) >= EQ11_MIN_POINTS]
+    if not branches:
+        return 0, None
+    widest = max(branches, key=lambda c: len(c[0]))[0]
+    same = [c for c in branches if len(c[0]) == len(widest) and np.allclose(c[0], widest, rtol=1e-6)]
     if len(same) < 2:
         return len(same), None
     try:
-        return len(same), consolidation.bootstrap_eq11(same, p0)
+        return len(same), {**consolidation.bootstrap_eq11(same, p0), "points": len(widest)}
     except (RuntimeError, ValueError):
         return len(same), None
 
@@ -561,8 +572,7 @@ def table_iii(fits: dict) -> str:
             lines.append(f"| mean of {count} samples | {mur:g} | | missing (the fit of Eq. 11 did not converge) | | | | | | {refs} |")
         elif b is not None:
             f, err = b["fit"], b["errors"]
-            points = len(paper_n_fits(samples)[0].pts)
-            lines.append(f"| mean of {count} samples (bootstrap, {b['resamples']} resamples) | {mur:g} | {points} | {f.lam:.3f} +- {err['lam']:.3f} | "
+            lines.append(f"| mean of {count} samples (bootstrap, {b['resamples']} resamples) | {mur:g} | {b['points']} | {f.lam:.3f} +- {err['lam']:.3f} | "
                          f"{f.alpha:.2f} +- {err['alpha']:.2f} | {f.p1:.3f} +- {err['p1']:.3f} | {f.phi0:.4f} +- {err['phi0']:.4f} | "
                          f"{f.phi_max:.4f} +- {err['phi_max']:.4f} | | {refs} |")
     return "\n".join(lines)
@@ -660,7 +670,9 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
               "### From a lower first pressure (Fig. 12)", "", *cases.low_first_pressure(df, eq11_of("mu_R/a=0.005"), out), "",
               "## Table III: fit of Eq. 11 (regimes II-III)", "",
               "Each type 2 sample's loading branch from the paper's P0* on; one standard error from the fit's covariance; "
-              "with two samples or more, the fit of their mean 1/Phi with bootstrap errors over samples.", "",
+              "with two samples or more, the fit of their mean 1/Phi with bootstrap errors over samples. The mean takes every "
+              "sample whose loading branch is complete, those that Eq. 11 leaves undetermined alone included (the paper "
+              "averages over all its samples).", "",
               table_iii(fits), ""]
     inv = structure.figure_inverse_phi(df, out, paper)
     parts += ["## 1/Phi against ln P* with Eq. 11 (Fig. 11)", "", f"![1/Phi]({inv})" if inv else "missing (no type 2 loading state yet)", "",

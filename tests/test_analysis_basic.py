@@ -92,23 +92,29 @@ def test_the_report_shows_missing_runs_as_missing_and_never_mixes_sample_sizes(t
     assert (tmp_path / "report" / "phi_vs_pressure.png").is_file()
 
 
+def write_consolidation_sample(root, name, p, inv_phi):
+    """A type 2 sample with RR (mu_R/a = 0.005, N = 1400) under root/series/name whose loading states are at P* = p
+    with 1/Phi = inv_phi."""
+    sample = root / "series" / name
+    sample.mkdir(parents=True)
+    params = dict(description=name, law=dataclasses.asdict(ContactLaw(mur_over_a=0.005)), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
+                  loading=dict(program="consolidation"))
+    (sample / "parameters.json").write_text(json.dumps(params))
+    rows = [dict(stage=f"{k:02d}-load-p{q:.4g}", parent="", branch="load", pressure=q, p_star=q, p_over_kn=q / 1e5, f0=1.0,
+                 phi=1 / y, z=3.0, z_contacts=3.0, n_distant=0, res_force=0, res_moment=0, res_stress=0,
+                 res_kinetic=0, f1=max(1.0, q), equilibrated=True, steps=1, sim_time=1.0, wall_time_s=1.0, iter=k, cell_l1=40.0, cell_l2=40.0,
+                 git="abc", yade="2025.2.0", threads=1)
+            for k, (q, y) in enumerate(zip(p, inv_phi))]
+    pd.DataFrame(rows).to_csv(sample / "summary.csv", index=False)
+
+
 def test_the_report_fits_eq11_to_a_consolidation_curve(tmp_path):
     import consolidation as cons
 
     p = 0.01 * 10 ** (np.arange(26) / 8)
     truth = dict(phi0=0.515, lam=0.194, alpha=1.08, p1=0.900, p0=0.0316)
     for name, offset in (("synthetic", 0.0), ("shifted", 0.004)):  # two samples, 1/Phi shifted by 0.004
-        sample = tmp_path / "series" / name
-        sample.mkdir(parents=True)
-        params = dict(description=name, law=dataclasses.asdict(ContactLaw(mur_over_a=0.005)), preparation=dict(kind="type2", n=1400, seed=1, v0_over_vstar=9.5),
-                      loading=dict(program="consolidation"))
-        (sample / "parameters.json").write_text(json.dumps(params))
-        rows = [dict(stage=f"{k:02d}-load-p{q:.4g}", parent="", branch="load", pressure=q, p_star=q, p_over_kn=q / 1e5, f0=1.0,
-                     phi=1 / (cons.eq11(q, **truth) + offset), z=3.0, z_contacts=3.0, n_distant=0, res_force=0, res_moment=0, res_stress=0,
-                     res_kinetic=0, f1=max(1.0, q), equilibrated=True, steps=1, sim_time=1.0, wall_time_s=1.0, iter=k, cell_l1=40.0, cell_l2=40.0,
-                     git="abc", yade="2025.2.0", threads=1)
-                for k, q in enumerate(p)]
-        pd.DataFrame(rows).to_csv(sample / "summary.csv", index=False)
+        write_consolidation_sample(tmp_path, name, p, cons.eq11(p, **truth) + offset)
     text = report.build(tmp_path, tmp_path / "report").read_text()
     line = next(l for l in text.splitlines() if l.startswith("| synthetic | 0.005 |"))
     cells = [c.strip() for c in line.split("|")]
@@ -130,6 +136,30 @@ def test_the_report_fits_eq11_to_a_consolidation_curve(tmp_path):
         assert cells[6].endswith(" sigma") and abs(float(cells[6].split()[0])) < 0.3
     assert glance["lambda of Eq. 11, mu_R/a = 0.005"][3] == f"{lam:.3f} +- {lam_err:.3f}"  # Table III's mean row
     assert glance["lambda of Eq. 11, mu_R/a = 0"][3] == "missing"
+
+
+def test_the_mean_eq11_fit_takes_every_complete_loading_branch_even_one_undetermined_alone(tmp_path):
+    """Three complete branches whose mean 1/Phi is Eq. 11 with Table III's RR values: one a straight line in ln P*
+    (Eq. 9 alone, which leaves Eq. 11's P1* free), two that make up the mean.  The mean fit takes all three and finds
+    the truth; without the straight line it would fit the other two's mean, whose lambda is not the truth's.  A fourth
+    sample, under way (its first 12 pressures), waits."""
+    import consolidation as cons
+
+    p = 0.01 * 10 ** (np.arange(26) / 8)
+    truth = dict(phi0=0.515, lam=0.194, alpha=1.08, p1=0.900, p0=0.0316)
+    line = cons.eq9(p, 0.515, 0.12, 0.0316)
+    rest = (3 * cons.eq11(p, **truth) - line) / 2
+    for name, inv_phi in (("a-underway", rest[:12]), ("line", line), ("plus", rest + 0.003), ("minus", rest - 0.003)):
+        write_consolidation_sample(tmp_path, name, p[:len(inv_phi)], inv_phi)
+    every = report.load_samples(tmp_path)
+    samples, (count, b) = report.table_iii_fits(every)[0.005]
+    alone = {e.label: e for e in samples}
+    assert alone["line"].fit is None and alone["plus"].fit is not None
+    assert len(alone["a-underway"].pts) == 8  # its P* >= P0* = 0.0316: enough for a fit of its own, not for the mean
+    assert count == 3 and b["points"] == 22
+    assert b["fit"].lam == pytest.approx(truth["lam"], abs=1e-6) and b["fit"].p1 == pytest.approx(truth["p1"], rel=1e-4)
+    two = cons.fit_eq11(alone["plus"].pts.p_star.values, 1 / rest[4:], 0.0316)  # the mean of "plus" and "minus"
+    assert abs(two.lam - truth["lam"]) > 0.01
 
 
 def test_the_glance_averages_eq8_over_the_cohesionless_samples_of_the_paper_n():
