@@ -506,8 +506,10 @@ def eq11_samples(df: pd.DataFrame, mur: float, p0: float) -> list[Eq11Sample]:
             out.append(Eq11Sample(label, n_disks, pts, None, "missing (the fit of Eq. 11 did not converge)"))
             continue
         if not f.determined:
-            out.append(Eq11Sample(label, n_disks, pts, None, f"undetermined (loading states up to P* = {pts.p_star.max():.3g}: "
-                                  f"the fit leaves P1*, alpha and Phi_max free, P1* = {f.p1:.2g} +- {f.errors['p1']:.2g})"))
+            top = pts.p_star.max()
+            p1 = f"P1* = {f.p1:.2g} +- {f.errors['p1']:.2g}" if f.p1 < top and np.isfinite(f.errors["p1"]) else "its fit puts P1* beyond them"
+            out.append(Eq11Sample(label, n_disks, pts, None, f"undetermined (loading states up to P* = {top:.3g}: Eq. 11's P1*, "
+                                  f"alpha and Phi_max are left free; {p1})"))
             continue
         out.append(Eq11Sample(label, n_disks, pts, f))
     return out
