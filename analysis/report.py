@@ -646,7 +646,7 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: li
                                     None if f is None else getattr(f, key), err.get(key), bar, n, "Table III", digits))
     lines += glance_eq8(eq8) + glance_table_iv(iv)
     return lines + ["", "Deviation: in units of the combined error bars where both have one, else the plain difference. "
-                    "Each section discusses its own numbers; the mean Eq. 11 fits take the samples of the same pressures; Table IV's "
+                    "Each section discusses its own numbers; the mean Eq. 11 fits take every sample whose loading branch is complete; Table IV's "
                     "changes are those of one pressure step, which vary much from sample to sample (its section)."]
 
 
