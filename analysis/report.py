@@ -317,23 +317,86 @@ def figure_phi(df: pd.DataFrame, out: Path) -> str:
     return plotting.save(fig, out / "phi_vs_pressure.png")
 
 
+def draw_network(r: pd.Series, out: Path) -> str | None:
+    """The force network of the state of summary row r, drawn into out (network.draw): its file name, None if the
+    state file is missing."""
+    path = Path(r.folder) / "states" / f"{r.stage}.npz"
+    if not path.is_file():
+        return None
+    name = f"network_{in_file_name(r['sample'])}_{r.stage}.png"
+    p = r.p_over_kn if r.f0 == 0 else r.p_star
+    load = "fixed cell, after aggregation" if r.stage == "prep-aggregated" else f"{'P/K_N' if r.f0 == 0 else 'P*'} = {p:.4g}"
+    network.draw(state_file.load(path), max(r.f0, r.pressure), out / name, f"{r['sample']}, {r.stage}: {load}, Phi = {r.phi:.3f}")
+    return name
+
+
 def network_pictures(df: pd.DataFrame, out: Path) -> list[str]:
-    """Force networks (Figs. 2-4) of each sample at P = 0 (type 2), at its lowest pressure and at its last finished stage."""
+    """Force networks of each sample at P = 0 (type 2), at its lowest pressure and at its last finished stage."""
     lines = []
     for (study, sample), g in df.groupby(["study", "sample"], sort=True):
         picks = [r for _, r in g[(g.stage == "prep-p0") | g.stage.str.startswith("00-load")].iterrows()] + [g.iloc[-1]]
         for r in {r.stage: r for r in picks}.values():
-            path = Path(r.folder) / "states" / f"{r.stage}.npz"
-            if not path.is_file():
-                lines.append(f"- {sample} / {r.stage}: state file missing")
-                continue
-            f1 = max(r.f0, r.pressure)
-            name = f"network_{in_file_name(sample)}_{r.stage}.png"
-            p = r.p_over_kn if r.f0 == 0 else r.p_star
-            load = "fixed cell, after aggregation" if r.stage == "prep-aggregated" else f"{'P/K_N' if r.f0 == 0 else 'P*'} = {p:.4g}"
-            network.draw(state_file.load(path), f1, out / name, f"{sample}, {r.stage}: {load}, Phi = {r.phi:.3f}")
-            lines.append(f"![{sample} {r.stage}]({name})")
+            name = draw_network(r, out)
+            lines.append(f"![{sample} {r.stage}]({name})" if name else f"- {sample} / {r.stage}: state file missing")
     return lines
+
+
+#: the paper's force-network figures: (figure, mu_R/a, branch, P*, what it shows); P* = None: the top of the loading.
+#: The Phi of those whose caption gives it are in paper_values.csv (quantity Phi, case the figure).
+PAPER_NETWORKS = (("Fig. 2", 0.005, "load", 0.01, "a 1400-disk sample with RR in its initial state"),
+                  ("Fig. 3", 0.005, "load", 0.1778, "the same sample under P* = 0.178"),
+                  ("Fig. 4", 0.005, "load", None, "the same sample under the largest pressure, P* = 13.3"),
+                  ("Fig. 20", 0.005, "unload", 0.01, "the same sample, dense and overconsolidated, at P* = 0.01 after the cycle"),
+                  ("Fig. 25", 0.5, "load", 0.01, "a loose sample with large RR (mu_R/a = 0.5) under P* = 0.01"))
+
+
+def figure_phi(figure: str) -> float | None:
+    """The Phi that the paper's caption of figure gives, if it does."""
+    try:
+        return paper("Phi", figure)[0]
+    except KeyError:
+        return None
+
+
+def paper_network_rows(df: pd.DataFrame) -> list[tuple[tuple, pd.Series | None]]:
+    """The states to draw as the paper's Figs. 2-4, 20 and 25 (PAPER_NETWORKS), each with its summary row (None: no
+    such state yet).  Figs. 2-4 and 20 show one sample: of the type 2 samples with RR of the main series at the paper's
+    N whose cycle is complete, the one whose Phi at P* = 0.01 is nearest Fig. 2's; Fig. 25, the first large-RR one."""
+    type2 = df[(df.kind == "type2") & df.main_prep & (df.n == PAPER_N)] if len(df) else df
+    at = lambda g, branch, p: g[(g.branch == branch) & np.isclose(g.p_star, p, rtol=1e-3)]  # noqa: E731
+    candidates = {}
+    for mur in {f[1] for f in PAPER_NETWORKS}:
+        g = type2[type2.mur_over_a == mur] if len(type2) else type2
+        full = [s for s, h in (g.groupby("sample") if len(g) else []) if len(at(h, "unload", 0.01)) and len(at(h, "load", 0.01))]
+        candidates[mur] = sorted(full, key=lambda s: abs(at(g[g["sample"] == s], "load", 0.01).phi.iloc[0] - figure_phi("Fig. 2")))
+    rows = []
+    for figure in PAPER_NETWORKS:
+        _, mur, branch, p, _ = figure
+        if not candidates[mur]:
+            rows.append((figure, None))
+            continue
+        g = type2[type2["sample"] == candidates[mur][0]]
+        pick = at(g, branch, p) if p is not None else g[g.branch == "load"].nlargest(1, "p_star")
+        rows.append((figure, pick.iloc[-1] if len(pick) else None))
+    return rows
+
+
+def paper_networks(df: pd.DataFrame, out: Path) -> list[str]:
+    """The paper's force-network figures beside this work's states (paper_network_rows): a table and the pictures."""
+    lines = ["| paper | what it shows | Phi (paper) | this work's state | Phi (this work) |", "|---|---|---|---|---|"]
+    pictures = []
+    for (figure, _, _, _, what), r in paper_network_rows(df):
+        phi = figure_phi(figure)
+        ref = f"{phi:.4f}" if phi is not None else "-"
+        if r is None:
+            lines.append(f"| {figure} | {what} | {ref} | missing (no complete sample of this case yet) | missing |")
+            continue
+        lines.append(f"| {figure} | {what} | {ref} | {r['sample']} / {r.stage} | {r.phi:.4f} |")
+        name = draw_network(r, out)
+        pictures.append(f"![{figure}: {r['sample']} {r.stage}]({name})" if name else f"- {figure}, {r['sample']} / {r.stage}: state file missing")
+    return lines + ["", "Figs. 2-4 and 20 show one sample: of the complete type 2 samples with RR at N = 1400, the one whose Phi "
+                    "at P* = 0.01 is nearest Fig. 2's. Colours as the paper's: red compressive, green tensile (distant "
+                    "attractions included), blue zero.", "", *pictures]
 
 
 def states_of(g: pd.DataFrame):
@@ -782,7 +845,9 @@ def write(results: Path, out: Path) -> Path:
                   "## The quench's damping ratio (issue 6)", "", *numerics.quench_zeta(every),
                   "At N = 1400, real stages rerun with a setting changed:", "", *numerics.stage_variants(results),
                   *one_step]
-        parts += ["## Force networks (as Figs. 2-4)", "", *(network_pictures(df, out) if not df.empty else ["missing"]), "",
+        parts += ["## Force networks (Figs. 2-4, 20, 25)", "", *paper_networks(pooled, out), "",
+                  "Every sample's, at P = 0 (type 2), at its lowest pressure and at its last stage:", "",
+                  *(network_pictures(df, out) if not df.empty else ["missing"]), "",
                   "## Stages of each sample", "",
                   f"Each sample's stages (pressure, Phi, z, residuals, steps, times, provenance) and the microstructure of its states, "
                   f"one section per sample: [{STAGES_FILE}]({STAGES_FILE}).", ""]

@@ -415,3 +415,26 @@ def test_where_the_study_stands_counts_each_samples_stages_against_its_plan(tmp_
     text = report.build(tmp_path, tmp_path / "report").read_text()
     assert "| series | 1: full | broken (1 / 2, failed), going (0 / 2), half (1 / 2) | old | - |" in text
     assert text.index("## Where the study stands") < text.index("## Samples and provenance")
+
+
+def test_the_papers_network_figures_show_the_complete_sample_nearest_fig_2_and_the_large_rr_one(tmp_path):
+    """Figs. 2-4 and 20 come from one sample: of the complete type 2 samples with RR at N = 1400, the one whose Phi
+    at P* = 0.01 is nearest Fig. 2's 0.5132 (not one under way, however near; not one of another N); Fig. 25 from the
+    large-RR sample.  Each row is the state at the figure's pressure and branch, and each is drawn."""
+    def cycle(phi01):
+        return [summary_row("00-load-p0.01", 0.01, phi01), summary_row("10-load-p0.1778", 0.1778279410038922, 0.63),
+                summary_row("25-load-p13.34", 13.335214321633239, 0.7778), summary_row("50-unload-p0.01", 0.01, 0.7776, branch="unload")]
+    samples = {"far": (0.005, 1400, cycle(0.530)), "near": (0.005, 1400, cycle(0.515)), "underway": (0.005, 1400, cycle(0.5132)[:2]),
+               "small": (0.005, 400, cycle(0.5132)), "large": (0.5, 1400, cycle(0.38))}
+    lattice = lattice_state(n_side=4)
+    for name, (mur, n, rows) in samples.items():
+        write_sample(tmp_path / "series" / name, ContactLaw(mur_over_a=mur), Preparation(kind="type2", n=n), rows, {r["stage"]: lattice for r in rows})
+    df = load_samples(tmp_path)
+    picked = [(figure[0], r["sample"], r.stage) for figure, r in report.paper_network_rows(df)]
+    assert picked == [("Fig. 2", "near", "00-load-p0.01"), ("Fig. 3", "near", "10-load-p0.1778"), ("Fig. 4", "near", "25-load-p13.34"),
+                      ("Fig. 20", "near", "50-unload-p0.01"), ("Fig. 25", "large", "00-load-p0.01")]
+    lines = report.paper_networks(df, tmp_path)
+    assert "| Fig. 2 | a 1400-disk sample with RR in its initial state | 0.5132 | near / 00-load-p0.01 | 0.5150 |" in lines
+    assert all((tmp_path / f"network_{s}_{stage}.png").is_file() for _, s, stage in picked)
+    without = report.paper_networks(df[df["sample"] != "large"], tmp_path)
+    assert any(l.startswith("| Fig. 25 |") and "missing" in l for l in without)
