@@ -350,7 +350,7 @@ PAPER_NETWORKS = (("Fig. 2", 0.005, "load", 0.01, "a 1400-disk sample with RR in
                   ("Fig. 25", 0.5, "load", 0.01, "a loose sample with large RR (mu_R/a = 0.5) under P* = 0.01"))
 
 
-def figure_phi(figure: str) -> float | None:
+def caption_phi(figure: str) -> float | None:
     """The Phi that the paper's caption of figure gives, if it does."""
     try:
         return paper("Phi", figure)[0]
@@ -368,7 +368,7 @@ def paper_network_rows(df: pd.DataFrame) -> list[tuple[tuple, pd.Series | None]]
     for mur in {f[1] for f in PAPER_NETWORKS}:
         g = type2[type2.mur_over_a == mur] if len(type2) else type2
         full = [s for s, h in (g.groupby("sample") if len(g) else []) if len(at(h, "unload", 0.01)) and len(at(h, "load", 0.01))]
-        candidates[mur] = sorted(full, key=lambda s: abs(at(g[g["sample"] == s], "load", 0.01).phi.iloc[0] - figure_phi("Fig. 2")))
+        candidates[mur] = sorted(full, key=lambda s: abs(at(g[g["sample"] == s], "load", 0.01).phi.iloc[0] - caption_phi("Fig. 2")))
     rows = []
     for figure in PAPER_NETWORKS:
         _, mur, branch, p, _ = figure
@@ -386,7 +386,7 @@ def paper_networks(df: pd.DataFrame, out: Path) -> list[str]:
     lines = ["| paper | what it shows | Phi (paper) | this work's state | Phi (this work) |", "|---|---|---|---|---|"]
     pictures = []
     for (figure, _, _, _, what), r in paper_network_rows(df):
-        phi = figure_phi(figure)
+        phi = caption_phi(figure)
         ref = f"{phi:.4f}" if phi is not None else "-"
         if r is None:
             lines.append(f"| {figure} | {what} | {ref} | missing (no complete sample of this case yet) | missing |")
