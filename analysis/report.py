@@ -683,11 +683,26 @@ def glance_table_iv(iv: list[dict]) -> list[str]:
     return lines
 
 
-def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: list[dict]) -> list[str]:
+def glance_geometry(geo: pd.DataFrame) -> list[str]:
+    """The glance's rows of section IV: d_F of the type 2 samples of the main series at N = 1400 (geometry.measure's
+    states with a fractal range), where the paper gives it."""
+    main = geo[(geo.kind == "type2") & geo.main_prep & (geo.n == PAPER_N) & (geo.note == "")] if len(geo) else geo
+    lines = []
+    for mur, p in ((0.005, 0.0), (0.005, 0.01), (0.0, 0.0)):
+        case = f"type 2 {'RR' if mur else 'noRR'} P*={p:g}"
+        h = geometry.at_pressure(main[main.mur_over_a == mur], p) if len(main) else main
+        m, e, n = mean_std(list(h.d_f_slope)) if len(h) else (None, None, 0)
+        lines.append(glance_row(f"d_F at P* = {p:g}, type 2 {'with' if mur else 'without'} RR", *paper("d_F", case), m, e,
+                                "spread over samples", n, "Geometry", 2))
+    return lines
+
+
+def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: list[dict], geo: pd.DataFrame) -> list[str]:
     """The paper's headline numbers at its N = 1400 beside this work's, from the sections that compare them: Table II
     (Phi at the lowest pressure), Phi_max of the full cycle (section III B), the Eq. 11 fits of Table III, Eq. 8's fits
-    to the cohesionless loading branches (section III A) and Table IV's contact changes in type 2 samples.  ii, fits,
-    eq8 and iv: table_ii_rows, table_iii_fits, structure.eq8_fits and structure.table_iv_changes of df."""
+    to the cohesionless loading branches (section III A), Table IV's contact changes in type 2 samples and section IV's
+    fractal dimension.  ii, fits, eq8, iv and geo: table_ii_rows, table_iii_fits, structure.eq8_fits,
+    structure.table_iv_changes and geometry.measure of df."""
     lines = ["| quantity | paper (N = 1400) | this work (N = 1400) | error bar | samples | deviation | section |",
              "|---|---|---|---|---|---|---|"]
     for r in (r for r in ii if r["n_disks"] == PAPER_N):
@@ -707,20 +722,20 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: li
         for quantity, key, digits in (("lambda", "lam", 3), ("alpha", "alpha", 2), ("P1*", "p1", 3), ("Phi_max", "phi_max", 4)):
             lines.append(glance_row(f"{quantity} of Eq. 11, mu_R/a = {mur:g}", *paper(quantity, f"mu_R/a={mur:g}"),
                                     None if f is None else getattr(f, key), err.get(key), bar, n, "Table III", digits))
-    lines += glance_eq8(eq8) + glance_table_iv(iv)
+    lines += glance_eq8(eq8) + glance_table_iv(iv) + glance_geometry(geo)
     return lines + ["", "Deviation: in units of the combined error bars where both have one, else the plain difference. "
                     "Each section discusses its own numbers; the mean Eq. 11 fits take every sample whose loading branch is complete; Table IV's "
                     "changes are those of one pressure step, which vary much from sample to sample (its section)."]
 
 
 def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path, ii: list[dict],
-                     fits: dict, eq8: list[dict], iv: list[dict]) -> list[str]:
+                     fits: dict, eq8: list[dict], iv: list[dict], geo: pd.DataFrame) -> list[str]:
     """The sections that compare the samples with the paper (every study but the numerical ones; the agitation table
     also takes the numerical studies' samples whose settings are all at their defaults, from all_studies; the first
     compressions rerun against I_a, results/one-step/).  A branch
     (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools the samples of df,
     every's rows without the branches.  ii, fits, eq8 and iv: table_ii_rows, table_iii_fits, structure.eq8_fits and
-    structure.table_iv_changes of df, which the glance shares."""
+    structure.table_iv_changes of df, which the glance shares; geo: geometry.measure of df, which the appendix shares."""
     parts = ["## Table II: solid fraction at the lowest pressure", "",
               "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
               "standard deviation; deviation in units of the combined error bars.", "", table_ii(ii), "",
@@ -757,8 +772,7 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
     parts += ["## Contact changes within that step (Fig. 28)", "",
               f"![contact history]({hist})" if hist else "missing (no recorded stage yet)", "",
               "## Displacement field, affine part removed (Fig. 27)", "", *structure.figure_displacement(df, out), ""]
-    geo = geometry.measure(df)
-    parts += ["## Geometry: fractal dimension and blob size (section IV, Figs. 15-16, Eq. 12)", "", *geometry.section(df, out, geo), ""]
+    parts += ["## Geometry: fractal dimension and blob size (section IV, Figs. 15-16, Eq. 12)", "", *geometry.section(df, out, paper, geo), ""]
     tabs = elastic.tables(df)
     mod = elastic.figure_moduli(tabs, df, out)
     z_fig, z_text = elastic.figure_eq17(tabs, df, out)
@@ -810,6 +824,7 @@ def write(results: Path, out: Path) -> Path:
     pooled = df[df.source == ""] if len(df) else df  # a branch (Loading.branch_of) shows in its own sections only
     ii, fits = (table_ii_rows(pooled), table_iii_fits(pooled)) if len(pooled) else ([], {})
     eq8, iv = (structure.eq8_fits(pooled), structure.table_iv_changes(pooled)) if len(pooled) else ([], [])
+    geo = geometry.measure(pooled) if len(pooled) else pd.DataFrame()
     if every.empty:
         parts += ["No study under results/ yet.", "", *one_step]
     else:
@@ -817,7 +832,7 @@ def write(results: Path, out: Path) -> Path:
                   "Samples by study (the paper's series first; a stage under way is not counted done). "
                   "What each sample's remaining stages should cost: \"Work left\", at the end of the next section.", "",
                   standing(every, results), "",
-                  "## The paper's numbers at a glance", "", *glance(ii, pooled, fits, eq8, iv), "",
+                  "## The paper's numbers at a glance", "", *glance(ii, pooled, fits, eq8, iv, geo), "",
                   "## Samples and provenance", "", provenance(every), "",
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",
@@ -829,7 +844,7 @@ def write(results: Path, out: Path) -> Path:
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:
-            parts += physics_sections(df, pooled, out, every, results, ii, fits, eq8, iv)
+            parts += physics_sections(df, pooled, out, every, results, ii, fits, eq8, iv, geo)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
                   "## Consolidation against N (Fig. 5)", "",
@@ -856,6 +871,9 @@ def write(results: Path, out: Path) -> Path:
     for (study, sample), g in (every.groupby(["study", "sample"], sort=True) if len(every) else ()):
         stages += [f"## {study} / {sample}", "", stage_table(g), "", "Microstructure of the same states:", "",
                    *structure.microstructure_table(g), ""]
+        shapes = geo[(geo.study == study) & (geo["sample"] == sample)] if len(geo) else geo
+        if len(shapes):
+            stages += ["Geometry of its cohesive states (section IV; the report's section \"Geometry\"):", "", *geometry.table(shapes), ""]
     (out / STAGES_FILE).write_text("\n".join(stages) + "\n")
     path = out / "report.md"
     text = "\n".join(parts) + "\n"

@@ -19,6 +19,9 @@ import state as state_file  # noqa: E402
 #: the pressures of Fig. 15 (and P* = 0)
 FIG15_PRESSURES = (0.0, 0.01, 0.1778, 1.0)
 
+#: the paper's sample size
+PAPER_N = 1400
+
 
 def measure(df: pd.DataFrame) -> pd.DataFrame:
     """d_F, xi (Fisher-Burford fit), xi' for every cohesive state (load branch and P = 0)."""
@@ -30,7 +33,7 @@ def measure(df: pd.DataFrame) -> pd.DataFrame:
         s = state_file.load(path)
         sc = scattering.of_state(s)
         po = pores.of_state(s)
-        rows.append(dict(sample=r["sample"], n=int(r.n), kind=r.kind, rr=r.rr, mur_over_a=r.mur_over_a, main_prep=r.main_prep, stage=r.stage, p_star=r.p_star, phi=r.phi, d_f_slope=sc.get("d_f_slope", np.nan), d_f_fit=sc.get("d_f", np.nan),
+        rows.append(dict(study=r.study, sample=r["sample"], n=int(r.n), kind=r.kind, rr=r.rr, mur_over_a=r.mur_over_a, main_prep=r.main_prep, stage=r.stage, p_star=r.p_star, phi=r.phi, d_f_slope=sc.get("d_f_slope", np.nan), d_f_fit=sc.get("d_f", np.nan),
                          xi=sc.get("xi", np.nan), xi_err=sc.get("xi_err", np.nan), note=sc.get("error", ""), xi_prime=po["xi_prime"],
                          pores=po["pores"], spanning=po["spanning"], k=sc["k"], i=sc["i"]))
     return pd.DataFrame(rows)
@@ -90,18 +93,57 @@ def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
 
 
 def table(g: pd.DataFrame) -> list[str]:
-    lines = ["| sample | stage | P* | Phi | d_F (slope 2 pi/xi to 2 pi/a) | d_F (fit) | xi [a] | xi' [a] | pores (spanning) |", "|---|---|---|---|---|---|---|---|---|"]
+    """Every state's d_F, xi and xi' (rows of measure)."""
+    lines = ["| stage | P* | Phi | d_F (slope 2 pi/xi to 2 pi/a) | d_F (fit) | xi [a] | xi' [a] | pores (spanning) |", "|---|---|---|---|---|---|---|---|"]
     for _, r in g.iterrows():
         if r.note:
-            lines.append(f"| {r['sample']} | {r.stage} | {r.p_star:.4g} | {r.phi:.4f} | {r.note} | | | {r.xi_prime:.2f} | {r.pores} ({r.spanning}) |")
+            lines.append(f"| {r.stage} | {r.p_star:.4g} | {r.phi:.4f} | {r.note} | | | {r.xi_prime:.2f} | {r.pores} ({r.spanning}) |")
         else:
-            lines.append(f"| {r['sample']} | {r.stage} | {r.p_star:.4g} | {r.phi:.4f} | {r.d_f_slope:.2f} | {r.d_f_fit:.2f} | {r.xi:.1f} +- {r.xi_err:.1f} | "
+            lines.append(f"| {r.stage} | {r.p_star:.4g} | {r.phi:.4f} | {r.d_f_slope:.2f} | {r.d_f_fit:.2f} | {r.xi:.1f} +- {r.xi_err:.1f} | "
                          f"{r.xi_prime:.2f} | {r.pores} ({r.spanning}) |")
     return lines
 
 
-def section(df: pd.DataFrame, out: Path, g: pd.DataFrame | None = None) -> list[str]:
-    """The section's lines; g: measure(df), if already computed."""
+def at_pressure(g: pd.DataFrame, p: float) -> pd.DataFrame:
+    """The rows of g at P* = p (P = 0: the prep-p0 state)."""
+    return g[(g.p_star == 0) if p == 0 else ((g.p_star / p - 1).abs() < 2e-3)]
+
+
+def summary(g: pd.DataFrame, paper) -> list[str]:
+    """d_F, xi and xi' at the pressures of Fig. 15, mean +- spread over the type 2 samples of the main series at the
+    paper's N, with and without RR, beside section IV's values (paper(quantity, case), KeyError where it gives none):
+    d_F and xi over the states that show a fractal range (measure: a crossover fit with 0.5 < d_F < 2.5 and xi below
+    half the cell), xi' over all."""
+    def cell(x: pd.Series, digits: int) -> str:
+        if x.empty:
+            return "-"
+        return f"{x.mean():.{digits}f}" + (f" +- {x.std(ddof=1):.{digits}f}" if len(x) > 1 else "")
+
+    def ref(quantity: str, case: str) -> str:
+        try:
+            v, pm = paper(quantity, case)
+        except KeyError:
+            return "-"
+        return f"{v:g}" + (f" +- {pm:g}" if pm else "")
+
+    main = g[(g.kind == "type2") & g.main_prep & (g.n == PAPER_N)] if len(g) else g
+    lines = ["| mu_R/a | P* | samples | Phi | with a fractal range | d_F (slope) | d_F (fit) | xi [a] | xi' [a] | paper d_F | paper xi [a] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for mur in (0.0, 0.005):
+        case = "type 2 RR" if mur else "type 2 noRR"
+        for p in FIG15_PRESSURES:
+            h = at_pressure(main[main.mur_over_a == mur], p) if len(main) else main
+            if h.empty:
+                lines.append(f"| {mur:g} | {p:g} | 0 | missing | | | | | | {ref('d_F', f'{case} P*={p:g}')} | {ref('xi', f'{case} P*={p:g}')} |")
+                continue
+            ok = h[h.note == ""]
+            lines.append(f"| {mur:g} | {p:g} | {len(h)} | {cell(h.phi, 3)} | {len(ok)} | {cell(ok.d_f_slope, 2)} | {cell(ok.d_f_fit, 2)} | "
+                         f"{cell(ok.xi, 1)} | {cell(h.xi_prime, 2)} | {ref('d_F', f'{case} P*={p:g}')} | {ref('xi', f'{case} P*={p:g}')} |")
+    return lines
+
+
+def section(df: pd.DataFrame, out: Path, paper, g: pd.DataFrame | None = None) -> list[str]:
+    """The section's lines; g: measure(df), if already computed; paper: report.paper (section IV's values)."""
     g = measure(df) if g is None else g
     if g.empty:
         return ["missing (no cohesive state yet)"]
@@ -109,6 +151,10 @@ def section(df: pd.DataFrame, out: Path, g: pd.DataFrame | None = None) -> list[
     return ["I(k) of the indicator field on a grid of a/20 (analysis/scattering.py); d_F from the slope between 2 pi / xi and 2 pi / a, "
             "xi from the fit I0 [1 + (k xi / 2 pi)^2]^(-d_F / 2) (the Fisher-Burford form; the paper's fit function, from its paper I, "
             "is not given, so xi is comparable in trend, not in value); xi' the area-weighted radius of gyration of the pores, "
-            "disks grown by one grid spacing so that pores close at contacts (analysis/pores.py). "
-            "Paper (with RR): d_F = 1.52, xi = 9.3 +- 0.4 at P* = 0 and 5.1 +- 0.2 at P* = 0.01 (averages over samples).", "",
-            f"![I(k)]({a})" if a else "", "", f"![blob size]({b})" if b else "", "", *table(g)]
+            "disks grown by one grid spacing so that pores close at contacts (analysis/pores.py). A state shows a fractal range "
+            "when the fit finds 0.5 < d_F < 2.5 and xi below half the cell.", "",
+            f"![I(k)]({a})" if a else "", "", f"![blob size]({b})" if b else "", "",
+            f"Type 2 samples of the main series at N = {PAPER_N}, at the pressures of Fig. 15 (mean +- spread over samples; d_F and xi over "
+            "the states with a fractal range). The paper (section IV, from its paper I) gives d_F = 1.52 with RR at P* = 0 and 0.01 "
+            "(1.9 without), and xi from 9.3 +- 0.4 to 5.1 +- 0.2 between them.", "", *summary(g, paper), "",
+            "Every state's values, other samples' included: the appendix, [report-stages.md](report-stages.md)."]

@@ -172,7 +172,7 @@ def test_the_glance_averages_eq8_over_the_cohesionless_samples_of_the_paper_n():
     eq8 = [dict(sample=f"freeRR-s{k}", n=1400, rr=True, branch="load", points=len(p), fit=f, why="") for k, f in enumerate(fits)]
     eq8 += [dict(sample="freeRR-small", n=300, rr=True, branch="load", points=len(p), fit=dict(z0_star=9.0, k=9.0, beta=9.0), why=""),
             dict(sample="freeRR-s9", n=1400, rr=True, branch="load", points=3, fit=None, why="missing (fewer than 5 states)")]
-    rows = {c[1]: c for c in ([x.strip() for x in l.split("|")] for l in report.glance([], pd.DataFrame(), {}, eq8, [])) if len(c) > 7}
+    rows = {c[1]: c for c in ([x.strip() for x in l.split("|")] for l in report.glance([], pd.DataFrame(), {}, eq8, [], pd.DataFrame())) if len(c) > 7}
     for quantity, key, tolerance in (("z0*", "z0_star", 1e-3), ("K", "k", 0.05), ("beta", "beta", 0.01)):
         cells = rows[f"{quantity} of Eq. 8, cohesionless with RR, loading"]
         mean, spread = (float(x) for x in cells[3].split("+-"))

@@ -7,6 +7,7 @@ import pandas as pd
 
 import report
 import report_cases as cases
+import report_geometry
 import report_structure as structure
 from params import ContactLaw, Loading, Preparation
 from samples import load_samples
@@ -438,3 +439,20 @@ def test_the_papers_network_figures_show_the_complete_sample_nearest_fig_2_and_t
     assert all((tmp_path / f"network_{s}_{stage}.png").is_file() for _, s, stage in picked)
     without = report.paper_networks(df[df["sample"] != "large"], tmp_path)
     assert any(l.startswith("| Fig. 25 |") and "missing" in l for l in without)
+
+
+def test_the_geometry_summary_averages_each_pressure_over_the_main_series_and_counts_its_fractal_states():
+    """Two states with a fractal range and one without at P* = 0 (with RR): d_F and xi are the two's mean +- spread,
+    xi' the three's; a sample of another N and a type 1 one stay out; the paper's section IV values stand beside."""
+    def row(sample, p, d_f, xi, xi_prime, note="", n=1400, kind="type2", mur=0.005):
+        return dict(study="series", sample=sample, n=n, kind=kind, rr=mur > 0, mur_over_a=mur, main_prep=True, stage="s", p_star=p, phi=0.36,
+                    d_f_slope=d_f, d_f_fit=d_f + 0.2, xi=xi, xi_err=0.1, note=note, xi_prime=xi_prime, pores=1, spanning=0)
+    g = pd.DataFrame([row("a", 0.0, 1.5, 10.0, 4.0), row("b", 0.0, 1.7, 12.0, 5.0), row("c", 0.0, np.nan, np.nan, 6.0, note="no fractal range"),
+                      row("small", 0.0, 1.0, 1.0, 1.0, n=400), row("one", 0.0, 1.0, 1.0, 1.0, kind="type1"), row("a", 0.01, 1.4, 5.0, 2.0)])
+    lines = report_geometry.summary(g, report.paper)
+    assert "| 0.005 | 0 | 3 | 0.360 +- 0.000 | 2 | 1.60 +- 0.14 | 1.80 +- 0.14 | 11.0 +- 1.4 | 5.00 +- 1.00 | 1.52 | 9.3 +- 0.4 |" in lines
+    assert "| 0.005 | 0.01 | 1 | 0.360 | 1 | 1.40 | 1.60 | 5.0 | 2.00 | 1.52 | 5.1 +- 0.2 |" in lines
+    assert "| 0 | 0 | 0 | missing | | | | | | 1.9 | - |" in lines
+    glance = report.glance_geometry(g)
+    assert glance[0].startswith("| d_F at P* = 0, type 2 with RR | 1.52 | 1.60 +- 0.14 | spread over samples | 2 | ")
+    assert glance[2].startswith("| d_F at P* = 0, type 2 without RR | 1.90 | missing | - | 0 | missing |")
