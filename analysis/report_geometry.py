@@ -49,7 +49,7 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     colours = dict(zip(FIG15_PRESSURES, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
     for n in sorted(set(g.n), key=lambda n: (n != 1400, n)):
         for p in FIG15_PRESSURES:
-            sel = g[(g.n == n) & ((g.p_star == 0) if p == 0 else ((g.p_star / p - 1).abs() < 2e-3))]
+            sel = at_pressure(g[g.n == n], p)
             if sel.empty:
                 continue
             k = sel.k.iloc[0]
