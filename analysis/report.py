@@ -729,13 +729,14 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: li
 
 
 def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path, ii: list[dict],
-                     fits: dict, eq8: list[dict], iv: list[dict], geo: pd.DataFrame) -> list[str]:
+                     fits: dict, eq8: list[dict], iv: list[dict], geo: pd.DataFrame, tabs: dict) -> list[str]:
     """The sections that compare the samples with the paper (every study but the numerical ones; the agitation table
     also takes the numerical studies' samples whose settings are all at their defaults, from all_studies; the first
     compressions rerun against I_a, results/one-step/).  A branch
     (Loading.branch_of: moist tamping, unloading paths) shows in its own section only: the rest pools the samples of df,
     every's rows without the branches.  ii, fits, eq8 and iv: table_ii_rows, table_iii_fits, structure.eq8_fits and
-    structure.table_iv_changes of df, which the glance shares; geo: geometry.measure of df, which the appendix shares."""
+    structure.table_iv_changes of df, which the glance shares; geo and tabs: geometry.measure and elastic.tables of df,
+    which the appendix shares."""
     parts = ["## Table II: solid fraction at the lowest pressure", "",
               "Samples with the paper's main parameters (mu_R/a = 0 or 0.005, V0/V* = 9.5). Mean +- sample-to-sample "
               "standard deviation; deviation in units of the combined error bars.", "", table_ii(ii), "",
@@ -773,13 +774,12 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
               f"![contact history]({hist})" if hist else "missing (no recorded stage yet)", "",
               "## Displacement field, affine part removed (Fig. 27)", "", *structure.figure_displacement(df, out), ""]
     parts += ["## Geometry: fractal dimension and blob size (section IV, Figs. 15-16, Eq. 12)", "", *geometry.section(df, out, paper, geo), ""]
-    tabs = elastic.tables(df)
     mod = elastic.figure_moduli(tabs, df, out)
     z_fig, z_text = elastic.figure_eq17(tabs, df, out)
     kr_fig = elastic.figure_kr(tabs, out)
     parts += ["## Elastic moduli from the stiffness matrix (section V B, Figs. 21-24, 26)", "",
               "B and G from K U = F (Eq. 6) on each state, floppy modes eliminated (analysis/moduli.py); the geometric "
-              "(prestress) term left out, as in the paper, its effect on B given in the last column but one. "
+              "(prestress) term left out, as in the paper (its effect on B: the appendix's tables). "
               "Moduli in units of K_N.", "",
               f"![moduli]({mod})" if mod else "missing (no state with pressure yet)", "",
               f"![moduli against z*]({z_fig})" if z_fig else "", z_text, "",
@@ -787,8 +787,12 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
               "The same states evaluated with K_R = 1e-2, 1e-3 and 1e-4 K_N a^2 (the sample's own: 1e-2): where the moduli are "
               "proportional to K_R (the paper: approximately, in the loosest states; section V C) the three symbols coincide.", "",
               f"![moduli against K_R]({kr_fig})" if kr_fig else "missing (no mu_R/a = 0.05 sample yet)", "",
-              *elastic.table_kr(tabs),
-              *elastic.table(tabs, df), ""]
+              *elastic.table_kr(tabs), "",
+              "### Moduli over the samples", "",
+              "Samples of Table II's cases at N = 1400 (mean +- spread over samples, each at its own K_R; a mechanism, a state "
+              "with a floppy mode the solve could not eliminate, is counted apart). Every state's moduli: the appendix, "
+              "[report-stages.md](report-stages.md).", "",
+              *elastic.summary(tabs, df), ""]
     blob = elastic.figure_blob_moduli(tabs, df, geo, out)
     parts += ["### Bulk modulus against blob size (section V B 6: B ~ xi^-3)", "",
               f"![B against xi]({blob})" if blob else "missing (no state with both a blob size and a modulus yet)", "",
@@ -824,7 +828,7 @@ def write(results: Path, out: Path) -> Path:
     pooled = df[df.source == ""] if len(df) else df  # a branch (Loading.branch_of) shows in its own sections only
     ii, fits = (table_ii_rows(pooled), table_iii_fits(pooled)) if len(pooled) else ([], {})
     eq8, iv = (structure.eq8_fits(pooled), structure.table_iv_changes(pooled)) if len(pooled) else ([], [])
-    geo = geometry.measure(pooled) if len(pooled) else pd.DataFrame()
+    geo, tabs = (geometry.measure(pooled), elastic.tables(pooled)) if len(pooled) else (pd.DataFrame(), {})
     if every.empty:
         parts += ["No study under results/ yet.", "", *one_step]
     else:
@@ -844,7 +848,7 @@ def write(results: Path, out: Path) -> Path:
         if df.empty:
             parts += [f"No sample outside the numerical studies ({', '.join(NUMERICS_STUDIES)}) yet.", ""]
         else:
-            parts += physics_sections(df, pooled, out, every, results, ii, fits, eq8, iv, geo)
+            parts += physics_sections(df, pooled, out, every, results, ii, fits, eq8, iv, geo, tabs)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
                   "## Consolidation against N (Fig. 5)", "",
@@ -874,6 +878,9 @@ def write(results: Path, out: Path) -> Path:
         shapes = geo[(geo.study == study) & (geo["sample"] == sample)] if len(geo) else geo
         if len(shapes):
             stages += ["Geometry of its cohesive states (section IV; the report's section \"Geometry\"):", "", *geometry.table(shapes), ""]
+        if sample in tabs and ((pooled.study == study) & (pooled["sample"] == sample)).any():
+            stages += ["Elastic moduli of its states (section V B; the report's section \"Elastic moduli\"), in units of K_N:", "",
+                       *elastic.table(tabs[sample]), ""]
     (out / STAGES_FILE).write_text("\n".join(stages) + "\n")
     path = out / "report.md"
     text = "\n".join(parts) + "\n"

@@ -78,17 +78,60 @@ def law_kr_of(df: pd.DataFrame, sample: str) -> float:
     return law["kr_over_kn_a2"] if law["mur_over_a"] > 0 else 0.0
 
 
-def table(tabs: dict, df: pd.DataFrame) -> list[str]:
-    lines = ["| sample | stage | pressure | K_R / (K_N a^2) | B / K_N | G / K_N | B^V / K_N | B^R / K_N | Z2 | contacts with 95% of the energy | B change with geometric term | solve [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+def table(t: pd.DataFrame) -> list[str]:
+    """Every state of one sample's moduli table (tables), each K_R it was evaluated with."""
+    lines = ["| stage | pressure | K_R / (K_N a^2) | B / K_N | G / K_N | B^V / K_N | B^R / K_N | Z2 | contacts with 95% of the energy | B change with geometric term | solve [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for _, r in t.iterrows():
+        p = f"P/K_N = {r.p_over_kn:.4g}" if r.kind == "cohesionless" else f"P* = {r.p_star:.4g}"
+        if isinstance(r.mechanism, str) and r.mechanism:
+            lines.append(f"| {r.stage} | {p} | {r.kr_over_kn_a2:g} | mechanism: {r.mechanism} | | | | | | | {r.solve_s:.2f} |")
+            continue
+        lines.append(f"| {r.stage} | {p} | {r.kr_over_kn_a2:g} | {r.bulk:.3e} | {r.shear:.3e} | {r.b_voigt:.3e} | {r.b_reuss:.3e} | "
+                     f"{r.z2:.3g} | {100 * r.carrying_95:.0f} % | {r.geometric_rel:+.1e} | {r.solve_s:.2f} |")
+    return lines
+
+
+#: how the summary names the kinds of sample
+KIND_LABELS = {"cohesionless": "cohesionless", "type1": "type 1", "type2": "type 2"}
+
+#: the states of the summary, (branch, pressure): P/K_N for the cohesionless cycle, P* for the cohesive ones
+SUMMARY_STATES = {"cohesionless": (("load", 1e-5), ("load", 1.334e-3), ("unload", 1e-5)),
+                  "cohesive": (("load", 0.01), ("load", 0.1), ("load", 1.0), ("load", 13.34), ("unload", 0.01))}
+
+
+def summary(tabs: dict, df: pd.DataFrame, n: int = 1400) -> list[str]:
+    """B, G, B^V (Eq. 14), B^R (Eq. 16) and Z2 (Eq. 15) at a few states of the cycle (SUMMARY_STATES), mean +- spread
+    over the samples of each case of Table II at N = n (the main series' preparation, mu_R/a = 0 or 0.005), each at
+    its own K_R; mechanisms (floppy states) left out of the means and counted."""
+    def cell(x: pd.Series, fmt: str = ".3g", spread: str = ".2g") -> str:
+        return "-" if x.empty else f"{x.mean():{fmt}}" + (f" +- {x.std(ddof=1):{spread}}" if len(x) > 1 else "")
+
+    rows = []
     for sample, t in tabs.items():
-        for _, r in t.iterrows():
-            p = f"P/K_N = {r.p_over_kn:.4g}" if r.kind == "cohesionless" else f"P* = {r.p_star:.4g}"
-            if isinstance(r.mechanism, str) and r.mechanism:
-                lines.append(f"| {sample} | {r.stage} | {p} | {r.kr_over_kn_a2:g} | mechanism: {r.mechanism} | | | | | | | {r.solve_s:.2f} |")
+        d = df[df["sample"] == sample]
+        if not (int(d.n.iloc[0]) == n and bool(d.main_prep.iloc[0]) and t.mur_over_a.iloc[0] in (0.0, 0.005)):
+            continue
+        t = t[np.isclose(t.kr_over_kn_a2, law_kr_of(df, sample))]
+        rows.append(t.assign(sample=sample))
+    if not rows:
+        return ["missing (no state of the main series with its moduli yet)"]
+    t = pd.concat(rows)
+    lines = ["| case | branch | pressure | samples | mechanisms | Phi | B / K_N | G / K_N | B^V / K_N | B^R / K_N | Z2 |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for (kind, mur), h in t.groupby(["kind", "mur_over_a"], sort=True):
+        cohesionless = kind == "cohesionless"
+        pressure = h.p_over_kn if cohesionless else h.p_star
+        for branch, p in SUMMARY_STATES["cohesionless" if cohesionless else "cohesive"]:
+            at = h[(h.branch == branch) & np.isclose(pressure, p, rtol=2e-3)]
+            if at.empty:
                 continue
-            lines.append(f"| {sample} | {r.stage} | {p} | {r.kr_over_kn_a2:g} | {r.bulk:.3e} | {r.shear:.3e} | {r.b_voigt:.3e} | {r.b_reuss:.3e} | "
-                         f"{r.z2:.3g} | {100 * r.carrying_95:.0f} % | {r.geometric_rel:+.1e} | {r.solve_s:.2f} |")
+            floppy = at.mechanism.fillna("").astype(str) != ""
+            ok = at[~floppy]
+            label = f"{'P/K_N' if cohesionless else 'P*'} = {p:g}"
+            lines.append(f"| {KIND_LABELS.get(kind, kind)}, mu_R/a = {mur:g} | {branch} | {label} | {at['sample'].nunique()} | {int(floppy.sum())} | "
+                         f"{cell(ok.phi, '.4f', '.4f')} | "
+                         f"{cell(ok.bulk)} | {cell(ok.shear)} | {cell(ok.b_voigt)} | {cell(ok.b_reuss)} | {cell(ok.z2)} |")
     return lines
 
 

@@ -7,6 +7,7 @@ import pandas as pd
 
 import report
 import report_cases as cases
+import report_elastic as elastic
 import report_geometry
 import report_structure as structure
 from params import ContactLaw, Loading, Preparation
@@ -456,3 +457,29 @@ def test_the_geometry_summary_averages_each_pressure_over_the_main_series_and_co
     glance = report.glance_geometry(g)
     assert glance[0].startswith("| d_F at P* = 0, type 2 with RR | 1.52 | 1.60 +- 0.14 | spread over samples | 2 | ")
     assert glance[2].startswith("| d_F at P* = 0, type 2 without RR | 1.90 | missing | - | 0 | missing |")
+
+
+def test_the_moduli_summary_averages_each_state_of_the_cycle_over_the_main_series_at_the_samples_own_k_r(tmp_path):
+    """Two type 2 RR samples at N = 1400, their moduli at P* = 0.01 and 13.34 (and, for one, at a K_R other than its
+    own, as Fig. 26's evaluations): the means and spreads are over the two at their own K_R; a floppy state is
+    counted apart and out of the means; a sample of another N stays out."""
+    rows = [summary_row("00-load-p0.01", 0.01, 0.5), summary_row("25-load-p13.34", 13.34, 0.78)]
+    for name, n in (("a", 1400), ("b", 1400), ("small", 400)):
+        write_sample(tmp_path / "series" / name, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=n), rows, {})
+    df = load_samples(tmp_path)
+    kr = ContactLaw().kr_over_kn_a2
+
+    def table(bulk, extra_kr=False, floppy=False):
+        t = pd.DataFrame([dict(stage=r["stage"], branch="load", p_star=r["p_star"], p_over_kn=r["p_over_kn"], kr_over_kn_a2=kr, phi=r["phi"],
+                               bulk=b, shear=b / 2, b_voigt=2 * b, b_reuss=b / 2, z2=4.0, mechanism="") for r, b in zip(rows, bulk)])
+        if floppy:
+            t.loc[0, "mechanism"] = "a mechanism"
+        if extra_kr:
+            t = pd.concat([t, t.assign(kr_over_kn_a2=kr / 10, bulk=99.0)])
+        return t.assign(kind="type2", rr=True, mur_over_a=0.005)
+    tabs = {"a": table([0.01, 0.3], extra_kr=True), "b": table([0.03, 0.5]), "small": table([9.0, 9.0])}
+    lines = elastic.summary(tabs, df)
+    assert "| type 2, mu_R/a = 0.005 | load | P* = 0.01 | 2 | 0 | 0.5000 +- 0.0000 | 0.02 +- 0.014 | 0.01 +- 0.0071 | 0.04 +- 0.028 | 0.01 +- 0.0071 | 4 +- 0 |" in lines
+    assert "| type 2, mu_R/a = 0.005 | load | P* = 13.34 | 2 | 0 | 0.7800 +- 0.0000 | 0.4 +- 0.14 | 0.2 +- 0.071 | 0.8 +- 0.28 | 0.2 +- 0.071 | 4 +- 0 |" in lines
+    tabs["b"] = table([0.03, 0.5], floppy=True)
+    assert "| type 2, mu_R/a = 0.005 | load | P* = 0.01 | 2 | 1 | 0.5000 | 0.01 | 0.005 | 0.02 | 0.005 | 4 |" in elastic.summary(tabs, df)
