@@ -55,7 +55,7 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
     stages = (out / report.STAGES_FILE).read_text()  # the appendix: each sample's stages and microstructure
     assert "| 04-load-p0.03162 | 4.000 | 0.000 | 0.000 | 0.000 | 4.000 | 0.000 | 1.000 |" in stages  # square lattice, equal forces: Z2 = 1
     # the square lattice's moduli (normal and tangential springs along the axes): B = G = K_N / 2
-    assert "| t2RR | 04-load-p0.03162 | P* = 0.03162 | 0.0001 | 5.000e-01 | 5.000e-01 |" in text
+    assert "| 04-load-p0.03162 | P* = 0.03162 | 0.0001 | 5.000e-01 | 5.000e-01 |" in stages  # in t2RR's section of the appendix
     assert (out / "moduli.png").is_file() and (out / "eq7_elastic_prediction.png").is_file() and (out / "force_pdf_scaled.png").is_file()
     assert (folder / "moduli.csv").is_file()
 
@@ -108,8 +108,10 @@ def test_branches_are_read_with_their_source_and_kept_out_of_the_pooled_sections
     assert (tmp_path / "report" / "unloading_paths.png").is_file()
     assert "![unbearable without adhesion](unbearable_without_adhesion.png)" in text  # the source's two loading states
     assert "| type 2 (P* = 0.01) | yes | 400 | 1 | 0.500 (one sample) |" in text  # the branches have no 00-load row anyway
-    # the moduli and the geometry tables list the source's state, not the branch's (which exists: F0 off)
-    assert "| src | 03-load-p10 | P* = 10 |" in text and "| tamp | 04-tamp-f0off |" not in text
+    # the appendix's moduli and geometry tables list the source's states, not the branch's (which exists: F0 off)
+    appendix = {part.split("\n", 1)[0]: part for part in (tmp_path / "report" / report.STAGES_FILE).read_text().split("\n## ")[1:]}
+    assert "Elastic moduli of its states" in appendix["series / src"] and "| 03-load-p10 | P* = 10 |" in appendix["series / src"]
+    assert "Elastic moduli of its states" not in appendix["series / tamp"] and "Geometry of its" not in appendix["series / tamp"]
 
 
 def test_a_failed_stage_is_listed_with_its_message(tmp_path):
