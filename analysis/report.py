@@ -792,7 +792,7 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
               "Samples of Table II's cases at N = 1400 (mean +- spread over samples, each at its own K_R; a mechanism, a state "
               "with a floppy mode the solve could not eliminate, is counted apart). Every state's moduli: the appendix, "
               "[report-stages.md](report-stages.md).", "",
-              *elastic.summary(tabs, df), ""]
+              *elastic.summary(tabs, df), "", *elastic.paper_checks(tabs, df, paper), ""]
     blob = elastic.figure_blob_moduli(tabs, df, geo, out)
     parts += ["### Bulk modulus against blob size (section V B 6: B ~ xi^-3)", "",
               f"![B against xi]({blob})" if blob else "missing (no state with both a blob size and a modulus yet)", "",

@@ -100,6 +100,42 @@ SUMMARY_STATES = {"cohesionless": (("load", 1e-5), ("load", 1.334e-3), ("unload"
                   "cohesive": (("load", 0.01), ("load", 0.1), ("load", 1.0), ("load", 13.34), ("unload", 0.01))}
 
 
+def main_series(tabs: dict, df: pd.DataFrame, n: int = 1400) -> pd.DataFrame:
+    """The moduli of the samples of Table II's cases at N = n (the main series' preparation, mu_R/a = 0 or 0.005), each
+    at its own K_R, in one table with a column `sample`."""
+    rows = []
+    for sample, t in tabs.items():
+        d = df[df["sample"] == sample]
+        if int(d.n.iloc[0]) == n and bool(d.main_prep.iloc[0]) and t.mur_over_a.iloc[0] in (0.0, 0.005):
+            rows.append(t[np.isclose(t.kr_over_kn_a2, law_kr_of(df, sample))].assign(sample=sample))
+    return pd.concat(rows) if rows else pd.DataFrame()
+
+
+def paper_checks(tabs: dict, df: pd.DataFrame, paper, n: int = 1400) -> list[str]:
+    """Section V B's statements on the estimates, against the main series (main_series): Z2 below 1.35 over the
+    cohesionless cycle; in loose states (type 2, P* = 0.01) B^V and G^V too large by 30 to 50 times and Z2 of order
+    1e2-1e3.  paper: report.paper."""
+    t = main_series(tabs, df, n)
+    if t.empty:
+        return ["missing (no state of the main series with its moduli yet)"]
+    t = t[t.mechanism.fillna("").astype(str) == ""]
+    lines = []
+    free = t[(t.kind == "cohesionless") & t.branch.isin(["load", "unload"])]
+    if len(free):
+        lines.append(f"- Cohesionless cycles ({len(free)} states of {free['sample'].nunique()} samples): Z2 from {free.z2.min():.2f} to "
+                     f"{free.z2.max():.2f}; the paper: below {paper('Z2', 'cohesionless cycle max')[0]:g} (section V B 2).")
+    loose = t[(t.kind == "type2") & (t.branch == "load") & np.isclose(t.p_star, 0.01, rtol=2e-3)]
+    for mur, h in loose.groupby("mur_over_a"):
+        kt = h["sample"].map(lambda sample: law_of(Path(df[df["sample"] == sample].folder.iloc[0]))["kt_over_kn"])
+        g_v = h.b_voigt * (1 + kt) / 2  # G^V = (K_N + K_T) B^V / (2 K_N), Eq. 14
+        lines.append(f"- Loose states, type 2 with mu_R/a = {mur:g} at P* = 0.01 ({len(h)} samples): B^V / B = {(h.b_voigt / h.bulk).mean():.0f} "
+                     f"(from {(h.b_voigt / h.bulk).min():.0f} to {(h.b_voigt / h.bulk).max():.0f}), G^V / G = {(g_v / h.shear).mean():.0f} "
+                     f"(from {(g_v / h.shear).min():.0f} to {(g_v / h.shear).max():.0f}), Z2 from {h.z2.min():.3g} to {h.z2.max():.3g}; the paper: "
+                     f"B^V and G^V both {paper('Voigt excess', 'loose states min')[0]:g} to {paper('Voigt excess', 'loose states max')[0]:g} "
+                     f"times too large, Z2 of order {paper('Z2', 'loose states min')[0]:g} to {paper('Z2', 'loose states max')[0]:g} (section V B 3).")
+    return lines
+
+
 def summary(tabs: dict, df: pd.DataFrame, n: int = 1400) -> list[str]:
     """B, G, B^V (Eq. 14), B^R (Eq. 16) and Z2 (Eq. 15) at a few states of the cycle (SUMMARY_STATES), mean +- spread
     over the samples of each case of Table II at N = n (the main series' preparation, mu_R/a = 0 or 0.005), each at
@@ -107,16 +143,9 @@ def summary(tabs: dict, df: pd.DataFrame, n: int = 1400) -> list[str]:
     def cell(x: pd.Series, fmt: str = ".3g", spread: str = ".2g") -> str:
         return "-" if x.empty else f"{x.mean():{fmt}}" + (f" +- {x.std(ddof=1):{spread}}" if len(x) > 1 else "")
 
-    rows = []
-    for sample, t in tabs.items():
-        d = df[df["sample"] == sample]
-        if not (int(d.n.iloc[0]) == n and bool(d.main_prep.iloc[0]) and t.mur_over_a.iloc[0] in (0.0, 0.005)):
-            continue
-        t = t[np.isclose(t.kr_over_kn_a2, law_kr_of(df, sample))]
-        rows.append(t.assign(sample=sample))
-    if not rows:
+    t = main_series(tabs, df, n)
+    if t.empty:
         return ["missing (no state of the main series with its moduli yet)"]
-    t = pd.concat(rows)
     lines = ["| case | branch | pressure | samples | mechanisms | Phi | B / K_N | G / K_N | B^V / K_N | B^R / K_N | Z2 |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for (kind, mur), h in t.groupby(["kind", "mur_over_a"], sort=True):

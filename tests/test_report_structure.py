@@ -483,5 +483,9 @@ def test_the_moduli_summary_averages_each_state_of_the_cycle_over_the_main_serie
     lines = elastic.summary(tabs, df)
     assert "| type 2, mu_R/a = 0.005 | load | P* = 0.01 | 2 | 0 | 0.5000 +- 0.0000 | 0.02 +- 0.014 | 0.01 +- 0.0071 | 0.04 +- 0.028 | 0.01 +- 0.0071 | 4 +- 0 |" in lines
     assert "| type 2, mu_R/a = 0.005 | load | P* = 13.34 | 2 | 0 | 0.7800 +- 0.0000 | 0.4 +- 0.14 | 0.2 +- 0.071 | 0.8 +- 0.28 | 0.2 +- 0.071 | 4 +- 0 |" in lines
+    # section V B 3's estimates: B^V / B = 2 and, with K_T = K_N, G^V / G = B^V / G = 4 in both samples; no cohesionless one
+    checks = elastic.paper_checks(tabs, df, report.paper)
+    assert len(checks) == 1 and checks[0].startswith("- Loose states, type 2 with mu_R/a = 0.005 at P* = 0.01 (2 samples): B^V / B = 2 "
+                                                     "(from 2 to 2), G^V / G = 4 (from 4 to 4), Z2 from 4 to 4; the paper: B^V and G^V both 30 to 50")
     tabs["b"] = table([0.03, 0.5], floppy=True)
     assert "| type 2, mu_R/a = 0.005 | load | P* = 0.01 | 2 | 1 | 0.5000 | 0.01 | 0.005 | 0.02 | 0.005 | 4 |" in elastic.summary(tabs, df)
