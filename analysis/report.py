@@ -361,14 +361,16 @@ def caption_phi(figure: str) -> float | None:
 def paper_network_rows(df: pd.DataFrame) -> list[tuple[tuple, pd.Series | None]]:
     """The states to draw as the paper's Figs. 2-4, 20 and 25 (PAPER_NETWORKS), each with its summary row (None: no
     such state yet).  Figs. 2-4 and 20 show one sample: of the type 2 samples with RR of the main series at the paper's
-    N whose cycle is complete, the one whose Phi at P* = 0.01 is nearest Fig. 2's; Fig. 25, the first large-RR one."""
+    N whose cycle is complete, the one whose Phi at P* = 0.01 is nearest Fig. 2's; Fig. 25, the first large-RR one by
+    name."""
     type2 = df[(df.kind == "type2") & df.main_prep & (df.n == PAPER_N)] if len(df) else df
     at = lambda g, branch, p: g[(g.branch == branch) & np.isclose(g.p_star, p, rtol=1e-3)]  # noqa: E731
     candidates = {}
     for mur in {f[1] for f in PAPER_NETWORKS}:
         g = type2[type2.mur_over_a == mur] if len(type2) else type2
         full = [s for s, h in (g.groupby("sample") if len(g) else []) if len(at(h, "unload", 0.01)) and len(at(h, "load", 0.01))]
-        candidates[mur] = sorted(full, key=lambda s: abs(at(g[g["sample"] == s], "load", 0.01).phi.iloc[0] - caption_phi("Fig. 2")))
+        nearest_fig2 = lambda s: abs(at(g[g["sample"] == s], "load", 0.01).phi.iloc[0] - caption_phi("Fig. 2"))  # noqa: E731
+        candidates[mur] = sorted(full, key=nearest_fig2) if mur == PAPER_NETWORKS[0][1] else sorted(full)
     rows = []
     for figure in PAPER_NETWORKS:
         _, mur, branch, p, _ = figure
