@@ -43,7 +43,7 @@ import report_numerics as numerics  # noqa: E402
 import report_structure as structure  # noqa: E402
 import report_work as work  # noqa: E402
 import state as state_file  # noqa: E402
-from samples import expected_stages, in_file_name, load_samples, superseded  # noqa: E402
+from samples import PAPER_N, expected_stages, in_file_name, load_samples, superseded  # noqa: E402
 
 KIND_LABEL = {"type1": "type 1", "type2": "type 2", "cohesionless": "cohesionless"}
 
@@ -88,9 +88,6 @@ def mean_std(values):
 
 #: studies of the numerics (issue 6), left out of the physics sections (their own sections and the provenance show them)
 NUMERICS_STUDIES = ("extremes", "error-vs-time", "quench-zeta", "cell-dynamics")
-
-#: the paper's sample size (Table II, the consolidation series)
-PAPER_N = 1400
 
 #: the report's appendix, beside report.md: each sample's stage table and the microstructure of its states
 STAGES_FILE = "report-stages.md"
@@ -364,12 +361,12 @@ def paper_network_rows(df: pd.DataFrame) -> list[tuple[tuple, pd.Series | None]]
     N whose cycle is complete, the one whose Phi at P* = 0.01 is nearest Fig. 2's; Fig. 25, the first large-RR one by
     name."""
     type2 = df[(df.kind == "type2") & df.main_prep & (df.n == PAPER_N)] if len(df) else df
-    at = lambda g, branch, p: g[(g.branch == branch) & np.isclose(g.p_star, p, rtol=1e-3)]  # noqa: E731
     candidates = {}
     for mur in {f[1] for f in PAPER_NETWORKS}:
         g = type2[type2.mur_over_a == mur] if len(type2) else type2
-        full = [s for s, h in (g.groupby("sample") if len(g) else []) if len(at(h, "unload", 0.01)) and len(at(h, "load", 0.01))]
-        nearest_fig2 = lambda s: abs(at(g[g["sample"] == s], "load", 0.01).phi.iloc[0] - caption_phi("Fig. 2"))  # noqa: E731
+        full = [s for s, h in (g.groupby("sample") if len(g) else [])
+                if structure.stage_at(h, 0.01, "unload") is not None and structure.stage_at(h, 0.01) is not None]
+        nearest_fig2 = lambda s: abs(structure.stage_at(g[g["sample"] == s], 0.01).phi - caption_phi("Fig. 2"))  # noqa: E731
         candidates[mur] = sorted(full, key=nearest_fig2) if mur == PAPER_NETWORKS[0][1] else sorted(full)
     rows = []
     for figure in PAPER_NETWORKS:
@@ -378,8 +375,7 @@ def paper_network_rows(df: pd.DataFrame) -> list[tuple[tuple, pd.Series | None]]
             rows.append((figure, None))
             continue
         g = type2[type2["sample"] == candidates[mur][0]]
-        pick = at(g, branch, p) if p is not None else g[g.branch == "load"].nlargest(1, "p_star")
-        rows.append((figure, pick.iloc[-1] if len(pick) else None))
+        rows.append((figure, structure.stage_at(g, p, branch) if p is not None else g[g.branch == "load"].nlargest(1, "p_star").iloc[0]))
     return rows
 
 

@@ -17,11 +17,8 @@ import pandas as pd  # noqa: E402
 import consolidation  # noqa: E402
 import plotting  # noqa: E402
 from report_numerics import held_of, mean_pm  # noqa: E402
-from samples import default_numerics, main_series_samples, parameters  # noqa: E402
+from samples import PAPER_N, default_numerics, main_series_samples, parameters  # noqa: E402
 from params import Loading, Preparation  # noqa: E402  (yade-scripts/params.py, on the path samples sets)
-
-#: the paper's N of Figs. 8-9 (the main series' size)
-PAPER_N = 1400
 
 
 def draw_cycle(ax, g: pd.DataFrame, y: str, colour, label: str | None) -> None:

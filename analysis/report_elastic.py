@@ -18,7 +18,7 @@ import network  # noqa: E402
 import plotting  # noqa: E402
 import state as state_file  # noqa: E402
 import stiffness  # noqa: E402
-from samples import in_file_name, law_of  # noqa: E402
+from samples import PAPER_N, in_file_name, law_of  # noqa: E402
 
 
 def tables(df: pd.DataFrame) -> dict:
@@ -100,7 +100,7 @@ SUMMARY_STATES = {"cohesionless": (("load", 1e-5), ("load", 1.334e-3), ("unload"
                   "cohesive": (("load", 0.01), ("load", 0.1), ("load", 1.0), ("load", 13.34), ("unload", 0.01))}
 
 
-def main_series(tabs: dict, df: pd.DataFrame, n: int = 1400) -> pd.DataFrame:
+def main_series(tabs: dict, df: pd.DataFrame, n: int = PAPER_N) -> pd.DataFrame:
     """The moduli of the samples of Table II's cases at N = n (the main series' preparation, mu_R/a = 0 or 0.005), each
     at its own K_R, in one table with a column `sample`."""
     rows = []
@@ -111,7 +111,7 @@ def main_series(tabs: dict, df: pd.DataFrame, n: int = 1400) -> pd.DataFrame:
     return pd.concat(rows) if rows else pd.DataFrame()
 
 
-def paper_checks(tabs: dict, df: pd.DataFrame, paper, n: int = 1400) -> list[str]:
+def paper_checks(tabs: dict, df: pd.DataFrame, paper, n: int = PAPER_N) -> list[str]:
     """Section V B's statements on the estimates, against the main series (main_series): Z2 below 1.35 over the
     cohesionless cycle; in loose states (type 2, P* = 0.01) B^V and G^V too large by 30 to 50 times and Z2 of order
     1e2-1e3.  paper: report.paper."""
@@ -136,7 +136,7 @@ def paper_checks(tabs: dict, df: pd.DataFrame, paper, n: int = 1400) -> list[str
     return lines
 
 
-def summary(tabs: dict, df: pd.DataFrame, n: int = 1400) -> list[str]:
+def summary(tabs: dict, df: pd.DataFrame, n: int = PAPER_N) -> list[str]:
     """B, G, B^V (Eq. 14), B^R (Eq. 16) and Z2 (Eq. 15) at a few states of the cycle (SUMMARY_STATES), mean +- spread
     over the samples of each case of Table II at N = n (the main series' preparation, mu_R/a = 0 or 0.005), each at
     its own K_R; mechanisms (floppy states) left out of the means and counted."""

@@ -15,12 +15,10 @@ import plotting  # noqa: E402
 import pores  # noqa: E402
 import scattering  # noqa: E402
 import state as state_file  # noqa: E402
+from samples import PAPER_N  # noqa: E402
 
 #: the pressures of Fig. 15 (and P* = 0)
 FIG15_PRESSURES = (0.0, 0.01, 0.1778, 1.0)
-
-#: the paper's sample size
-PAPER_N = 1400
 
 
 def measure(df: pd.DataFrame) -> pd.DataFrame:
@@ -47,14 +45,14 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     drawn = False
     colours = dict(zip(FIG15_PRESSURES, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
-    for n in sorted(set(g.n), key=lambda n: (n != 1400, n)):
+    for n in sorted(set(g.n), key=lambda n: (n != PAPER_N, n)):
         for p in FIG15_PRESSURES:
             sel = at_pressure(g[g.n == n], p)
             if sel.empty:
                 continue
             k = sel.k.iloc[0]
             curves = [np.exp(np.interp(np.log(k), np.log(kk), np.log(i))) for kk, i in zip(sel.k, sel.i)]
-            ax.loglog(k, np.mean(curves, axis=0), "o-" if n == 1400 else "s--", ms=3, color=colours[p], lw=1,
+            ax.loglog(k, np.mean(curves, axis=0), "o-" if n == PAPER_N else "s--", ms=3, color=colours[p], lw=1,
                       label=f"P* = {p:g}, N = {n} ({len(curves)} sample(s))")
             drawn = True
     if not drawn:

@@ -18,6 +18,9 @@ from params import ContactLaw, Loading, Preparation  # noqa: E402  (plain Python
 from table import Row, newer_parameters  # noqa: E402  (plain Python: a table's rows and their parameters)
 from table import parameters as row_parameters  # noqa: E402
 
+#: the paper's sample size (Table II, the consolidation series): the report compares with the paper at it
+PAPER_N = 1400
+
 #: the study's parameter tables, one per folder of results/
 TABLES = Path(__file__).resolve().parents[1] / "yade-scripts" / "tables"
 
