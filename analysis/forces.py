@@ -51,16 +51,20 @@ def pdf(values, bins):
     return 0.5 * (edges[1:] + edges[:-1]), h
 
 
-def z2_tilde(state, kt_over_kn: float, kr_over_kn_a2: float) -> float:
-    """Z2 = <F_N^2 + (K_N/K_T) F_T^2 + (K_N/K_R) Gamma^2> / <F_N>^2 over the contacts (Eq. 15).
+def z2_parts(state, kt_over_kn: float, kr_over_kn_a2: float) -> dict:
+    """The three terms of Eq. 15 over the contacts, each divided by <F_N>^2: `normal` <F_N^2>, `tangential`
+    (K_N/K_T) <F_T^2> and `rolling` (K_N/K_R) <Gamma^2> (0 when K_R = 0; with a = 1, K_N / K_R = 1 / kr_over_kn_a2).
 
-    F_N is the total normal force N (what balances the stress; Eq. 16's B^R assumes the
-    force increments of a pressure step proportional to these forces); the rolling term
-    only when K_R > 0 (with a = 1, K_N / K_R = 1 / kr_over_kn_a2).
-    """
+    F_N is the total normal force N (what balances the stress; Eq. 16's B^R assumes the force increments of a
+    pressure step proportional to these forces)."""
     c = state.contact
     n, t = state.fn[c], state.ft_total[c]
-    energy = n**2 + (t**2 / kt_over_kn if kt_over_kn > 0 else 0.0)
-    if kr_over_kn_a2 > 0:
-        energy = energy + state.rolling_moment[c] ** 2 / kr_over_kn_a2
-    return float(energy.mean() / n.mean() ** 2)
+    scale = n.mean() ** 2
+    return dict(normal=float((n**2).mean() / scale),
+                tangential=float((t**2).mean() / kt_over_kn / scale) if kt_over_kn > 0 else 0.0,
+                rolling=float((state.rolling_moment[c] ** 2).mean() / kr_over_kn_a2 / scale) if kr_over_kn_a2 > 0 else 0.0)
+
+
+def z2_tilde(state, kt_over_kn: float, kr_over_kn_a2: float) -> float:
+    """Z2 = <F_N^2 + (K_N/K_T) F_T^2 + (K_N/K_R) Gamma^2> / <F_N>^2 over the contacts (Eq. 15): the sum of z2_parts."""
+    return sum(z2_parts(state, kt_over_kn, kr_over_kn_a2).values())

@@ -12,6 +12,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+import forces  # noqa: E402
 import moduli  # noqa: E402
 import moduli_table  # noqa: E402
 import network  # noqa: E402
@@ -111,10 +112,22 @@ def main_series(tabs: dict, df: pd.DataFrame, n: int = PAPER_N) -> pd.DataFrame:
     return pd.concat(rows) if rows else pd.DataFrame()
 
 
+def z2_parts_of(rows: pd.DataFrame, df: pd.DataFrame) -> pd.DataFrame:
+    """The three terms of Eq. 15 (forces.z2_parts: normal, tangential, rolling) of the states of `rows` (main_series
+    rows, each at its own K_R) that have their state file, one row each."""
+    parts = []
+    for r in rows.itertuples():
+        folder = Path(df[df["sample"] == r.sample].folder.iloc[0])
+        path = folder / "states" / f"{r.stage}.npz"
+        if path.is_file():
+            parts.append(forces.z2_parts(state_file.load(path), law_of(folder)["kt_over_kn"], r.kr_over_kn_a2))
+    return pd.DataFrame(parts, columns=["normal", "tangential", "rolling"])
+
+
 def paper_checks(tabs: dict, df: pd.DataFrame, paper, n: int = PAPER_N) -> list[str]:
     """Section V B's statements on the estimates, against the main series (main_series): Z2 below 1.35 over the
-    cohesionless cycle; in loose states (type 2, P* = 0.01) B^V and G^V too large by 30 to 50 times and Z2 of order
-    1e2-1e3.  paper: report.paper."""
+    cohesionless cycle (with Eq. 15's three terms from the state files, z2_parts_of, and Z2's correlation with z*); in
+    loose states (type 2, P* = 0.01) B^V and G^V too large by 30 to 50 times and Z2 of order 1e2-1e3.  paper: report.paper."""
     t = main_series(tabs, df, n)
     if t.empty:
         return ["missing (no state of the main series with its moduli yet)"]
@@ -122,8 +135,14 @@ def paper_checks(tabs: dict, df: pd.DataFrame, paper, n: int = PAPER_N) -> list[
     lines = []
     free = t[(t.kind == "cohesionless") & t.branch.isin(["load", "unload"])]
     if len(free):
-        lines.append(f"- Cohesionless cycles ({len(free)} states of {free['sample'].nunique()} samples): Z2 from {free.z2.min():.2f} to "
-                     f"{free.z2.max():.2f}; the paper: below {paper('Z2', 'cohesionless cycle max')[0]:g} (section V B 2).")
+        parts = z2_parts_of(free, df)
+        span = lambda v: f"from {v.min():.2f} to {v.max():.2f}" if len(v) else "missing"  # noqa: E731
+        normal, tangential, rolling = parts["normal"], parts["tangential"], parts["rolling"]
+        lines.append(f"- Cohesionless cycles ({len(free)} states of {free['sample'].nunique()} samples): Z2 {span(free.z2)}; the paper: "
+                     f"below {paper('Z2', 'cohesionless cycle max')[0]:g} (section V B 2). Its terms (Eq. 15, each over <F_N>^2): "
+                     f"normal {span(normal)}, tangential {span(tangential)}, rolling {span(rolling[rolling > 0])} (with RR). "
+                     f"Z2 against the backbone coordination z*: correlation {np.corrcoef(free.z_star, free.z2)[0, 1]:.2f} "
+                     f"(z* {span(free.z_star)}).")
     loose = t[(t.kind == "type2") & (t.branch == "load") & np.isclose(t.p_star, 0.01, rtol=2e-3)]
     for mur, h in loose.groupby("mur_over_a"):
         kt = h["sample"].map(lambda sample: law_of(Path(df[df["sample"] == sample].folder.iloc[0]))["kt_over_kn"])

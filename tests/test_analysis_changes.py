@@ -78,6 +78,9 @@ def test_z2_is_one_for_equal_normal_forces_and_the_second_moment_ratio_otherwise
     s = lattice_state(n_side=4, fn=fn, ft=ft, gamma=gamma)
     expected = (np.mean(fn**2) + 0.25 / 0.5 + 1e-4 / 1e-4) / 4.0
     assert forces.z2_tilde(s, 0.5, 1e-4) == pytest.approx(expected)
+    parts = forces.z2_parts(s, 0.5, 1e-4)  # <F_N> = 2: each term over 4
+    assert parts == pytest.approx(dict(normal=5.0 / 4.0, tangential=0.5 / 4.0, rolling=1.0 / 4.0))
+    assert forces.z2_parts(s, 0.5, 0.0)["rolling"] == 0.0  # no RR: no rolling term
 
 
 def test_eq8_fit_recovers_its_parameters_from_noisy_data():

@@ -489,3 +489,22 @@ def test_the_moduli_summary_averages_each_state_of_the_cycle_over_the_main_serie
                                                      "(from 2 to 2), G^V / G = 4 (from 4 to 4), Z2 from 4 to 4; the paper: B^V and G^V both 30 to 50")
     tabs["b"] = table([0.03, 0.5], floppy=True)
     assert "| type 2, mu_R/a = 0.005 | load | P* = 0.01 | 2 | 1 | 0.5000 | 0.01 | 0.005 | 0.02 | 0.005 | 4 |" in elastic.summary(tabs, df)
+
+
+def test_the_cohesionless_z2_check_splits_eq15_into_its_terms_from_the_state_files(tmp_path):
+    """A cohesionless RR sample at N = 1400 whose one state is a square lattice with normal forces 1 and 3, tangential
+    forces 0.5 and rolling moments 0.01 (K_T = K_N, K_R = 1e-4 K_N a^2): over <F_N>^2 = 4 the terms of Eq. 15 are
+    5/4, 0.25/4 and 1/4; a second state without its file counts in Z2's range only."""
+    m = len(lattice_state(n_side=4).ids)
+    s = lattice_state(n_side=4, fn=np.where(np.arange(m) % 2 == 0, 1.0, 3.0), ft=np.full(m, 0.5), gamma=np.full(m, 0.01))
+    rows = [summary_row("00-load-p1e-05", 1.0, 0.80, f0=0.0), summary_row("01-load-p1.334e-05", 1.334, 0.80, f0=0.0)]
+    law = ContactLaw(cohesive=False, mur_over_a=0.005)
+    write_sample(tmp_path / "series" / "freeRR", law, Preparation(kind="cohesionless", n=1400), rows, {"00-load-p1e-05": s})
+    df = load_samples(tmp_path)
+    t = pd.DataFrame([dict(stage=r["stage"], branch="load", p_star=np.nan, p_over_kn=r["p_over_kn"], kr_over_kn_a2=law.kr_over_kn_a2,
+                           phi=0.8, bulk=0.2, shear=0.05, b_voigt=0.3, b_reuss=0.2, z2=z2, z_star=z_star, mechanism="")
+                      for r, z2, z_star in zip(rows, (1.5625, 1.4), (3.1, 3.2))])
+    checks = elastic.paper_checks({"freeRR": t.assign(kind="cohesionless", rr=True, mur_over_a=0.005)}, df, report.paper)
+    assert checks == ["- Cohesionless cycles (2 states of 1 samples): Z2 from 1.40 to 1.56; the paper: below 1.35 (section V B 2). "
+                      "Its terms (Eq. 15, each over <F_N>^2): normal from 1.25 to 1.25, tangential from 0.06 to 0.06, rolling from "
+                      "0.25 to 0.25 (with RR). Z2 against the backbone coordination z*: correlation -1.00 (z* from 3.10 to 3.20)."]
