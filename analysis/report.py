@@ -40,6 +40,7 @@ import report_cases as cases  # noqa: E402
 import report_elastic as elastic  # noqa: E402
 import report_geometry as geometry  # noqa: E402
 import report_numerics as numerics  # noqa: E402
+import report_statements as statements  # noqa: E402
 import report_structure as structure  # noqa: E402
 import report_work as work  # noqa: E402
 import state as state_file  # noqa: E402
@@ -835,6 +836,10 @@ def write(results: Path, out: Path) -> Path:
                   "What each sample's remaining stages should cost: \"Work left\", at the end of the next section.", "",
                   standing(every, results), "",
                   "## The paper's numbers at a glance", "", *glance(ii, pooled, fits, eq8, iv, geo), "",
+                  "### The numbers of the paper's text", "",
+                  "Sections III A to V C state these in words, without error bars (report_statements.py says which states each "
+                  "compares; main series at N = 1400).", "",
+                  *statements.table(statements.rows(pooled, tabs, paper)), "",
                   "## Samples and provenance", "", provenance(every), "",
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",

@@ -37,8 +37,9 @@ def f1_of(r) -> float:
     return max(r.f0, r.pressure)
 
 
-def stage_at(g: pd.DataFrame, p_star: float, branch: str = "load"):
-    rows = g[(g.branch == branch) & ((g.p_star / p_star - 1).abs() < 2e-3)]
+def stage_at(g: pd.DataFrame, p_star: float, branch: str = "load", key: str = "p_star"):
+    """g's first row on `branch` at pressure p_star (in the column key: p_star, or p_over_kn for P / K_N), None if none."""
+    rows = g[(g.branch == branch) & ((g[key] / p_star - 1).abs() < 2e-3)]
     return None if rows.empty else rows.iloc[0]
 
 

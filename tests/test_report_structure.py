@@ -9,6 +9,7 @@ import report
 import report_cases as cases
 import report_elastic as elastic
 import report_geometry
+import report_statements
 import report_structure as structure
 from params import ContactLaw, Loading, Preparation
 from samples import load_samples
@@ -508,3 +509,42 @@ def test_the_cohesionless_z2_check_splits_eq15_into_its_terms_from_the_state_fil
     assert checks == ["- Cohesionless cycles (2 states of 1 samples): Z2 from 1.40 to 1.56; the paper: below 1.35 (section V B 2). "
                       "Its terms (Eq. 15, each over <F_N>^2): normal from 1.25 to 1.25, tangential from 0.06 to 0.06, rolling from "
                       "0.25 to 0.25 (with RR). Z2 against the backbone coordination z*: correlation -1.00 (z* from 3.10 to 3.20)."]
+
+
+def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_the_states(tmp_path):
+    """Two type 2 RR samples at N = 1400 (each gaining 10 % and 20 % of its contacts from P* = 0.01 to 13.34, with
+    distant attractions 1 % and 3 % of the interactions at most on the loading, 4 % on the unloading), whose states are
+    square lattices with only the horizontal bonds as contacts: every disk has two contacts, x22 = 1; a large-RR sample
+    whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0); a sample at N = 400 that stays out."""
+    def rows(gain, distant):
+        lo, hi, un = summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.78), summary_row("26-unload-p10", 10.0, 0.78, "unload")
+        hi.update(z_contacts=4.0 * (1 + gain))
+        lo.update(n_distant=round(distant * 2.0 * 1400))  # z = 4: 2800 interactions
+        un.update(n_distant=round(0.04 * 2.0 * 1400))
+        return [lo, hi, un]
+    m = len(lattice_state(n_side=4).ids)
+    strands = lattice_state(n_side=4, contact=np.arange(m) % 2 == 0)  # ids alternate: horizontal, vertical bond
+    for name, n, gain, distant in (("a", 1400, 0.1, 0.01), ("b", 1400, 0.2, 0.03), ("small", 400, 0.5, 0.5)):
+        write_sample(tmp_path / "series" / name, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=n), rows(gain, distant),
+                     {"00-load-p0.01": strands, "25-load-p13.34": strands})
+    write_sample(tmp_path / "series" / "large", ContactLaw(mur_over_a=0.5), Preparation(kind="type2", n=1400),
+                 [summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.70)],
+                 {"00-load-p0.01": lattice_state(n_side=4), "25-load-p13.34": strands})
+    df = load_samples(tmp_path)
+    kr = ContactLaw().kr_over_kn_a2
+
+    def moduli(bulk, reuss, share):
+        return pd.DataFrame([dict(stage=s, branch="load", p_star=p, p_over_kn=p / 1e5, kr_over_kn_a2=kr, phi=0.5, bulk=bulk, shear=bulk / 2,
+                                  b_voigt=2 * bulk, b_reuss=reuss, z2=4.0, x0=0.0, carrying_95=share, mechanism="")
+                             for s, p in (("00-load-p0.01", 0.01), ("08-load-p0.1", 0.1))]).assign(kind="type2", rr=True, mur_over_a=0.005)
+    tabs = {"a": moduli(0.02, 0.01, 0.4), "b": moduli(0.03, 0.01, 0.5), "small": moduli(9.0, 1.0, 0.9)}
+    got = {r["statement"]: r for r in report_statements.rows(df, tabs, report.paper)}
+    assert got["contacts gained from P* = 0.01 to 13.34 (%), type 2 with RR"]["ours"] == "15.0 +- 7.1 (from 10.0 to 20.0)"
+    assert got["contacts gained from P* = 0.01 to 13.34 (%), type 2 without RR"]["ours"] == "missing"
+    assert got["distant attractions / all interactions, the largest over the loading, types 1 and 2"]["ours"] == "0.0200 +- 0.0141 (from 0.0100 to 0.0300)"
+    assert got["the same over the unloading"]["ours"] == "0.0400 +- 0.0000 (from 0.0400 to 0.0400)"
+    assert got["B / B^R at P* = 0.1, type 2 with RR"]["ours"] == "2.50 +- 0.71 (from 2.00 to 3.00)"
+    assert got["contacts holding 95 % of the energy, type 2 with RR, P* = 0.01 (Fig. 24's loose state)"]["samples"] == 2
+    assert got["x22, type 2 with mu_R/a = 0.005, the mean over each sample's loading"]["ours"] == "1.000 +- 0.000 (from 1.000 to 1.000)"
+    assert got["x22, type 2 with mu_R/a = 0.5, the largest over its loading states with Phi from 0.4 to 0.5"]["ours"] == "0.000 (one sample)"
+    assert got["rattler fraction x0, cohesionless, P / K_N = 1e-3"]["ours"] == "missing"

@@ -1,0 +1,169 @@
+"""The paper's numbers that only its text gives (sections III A, V A 2, V B 3, V B 5, V C), each against this work's
+samples of Table II's cases at N = 1400 (the main series: the main preparation, mu_R/a = 0 or 0.005), and the sample
+with large RR (mu_R/a = 0.5) for x22: one row per statement, this work's value as the mean +- spread over the samples
+and its range over them.
+
+  x0 (III A)              rattler fraction of the cohesionless samples (coordination.backbone, in moduli.csv) in
+                          their first state (P / K_N = 1e-5) and at P / K_N = 1e-3;
+  contacts gained (V A 2) type 2, over the plastic collapse: contacts per disk (z_contacts, distant attractions left
+                          out) at P* = 13.34 over those at P* = 0.01, less 1;
+  distant pairs (V A 2)   cohesive (types 1 and 2): distant attractions n_distant over all interactions z N / 2, the
+                          largest over each sample's loading states, and over its unloading ones;
+  B / B^R (V B 3)         type 2 at P* = 0.1, B^R of Eq. 16;
+  95 % of the energy (V B 5) the fraction of the contacts that carry 95 % of the elastic energy of a pressure step's
+                          force increments: type 2 with RR at P* = 0.01 (the loose state of Fig. 24), type 2 at
+                          P* = 13.34 (the densest), and every cohesionless state;
+  x22 (V C)               contacts joining two disks of two contacts each (contacts.x22): every state of the
+                          mu_R/a = 0.005 type 2 samples' loading, and the largest and smallest over the mu_R/a = 0.5
+                          samples' loading states with Phi from 0.4 to 0.5.
+
+`paper` is report.paper; `tabs` elastic.tables and `df` the pooled summary rows, as the report has them.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+import contacts
+import report_elastic as elastic
+import report_structure as structure
+import state as state_file
+from samples import PAPER_N
+
+
+def spread(values, digits: int = 3) -> str:
+    """Mean +- spread (from min to max) of the per-sample values; "missing" without any."""
+    v = np.asarray([x for x in values if np.isfinite(x)], dtype=float)
+    if not len(v):
+        return "missing"
+    if len(v) == 1:
+        return f"{v[0]:.{digits}f} (one sample)"
+    return f"{v.mean():.{digits}f} +- {v.std(ddof=1):.{digits}f} (from {v.min():.{digits}f} to {v.max():.{digits}f})"
+
+
+def main_rows(df: pd.DataFrame, n: int = PAPER_N) -> pd.DataFrame:
+    """The summary rows of the main series at N = n."""
+    return df[(df.n == n) & df.main_prep & df.mur_over_a.isin([0.0, 0.005])] if len(df) else df
+
+
+def per_sample(t: pd.DataFrame, column: str, pick) -> list[float]:
+    """column at the row pick(rows of one sample) returns (None: the sample has no such state), one value per sample."""
+    out = []
+    for _, g in t.groupby("sample"):
+        r = pick(g)
+        if r is not None:
+            out.append(float(r[column]))
+    return out
+
+
+def at_pressure(p: float, key: str = "p_star"):
+    """A pick for per_sample: the sample's first loading row at pressure p (structure.stage_at; key p_star or p_over_kn)."""
+    return lambda g: structure.stage_at(g, p, key=key)
+
+
+def statement(text: str, section: str, paper: str, values: list[float], digits: int = 3) -> dict:
+    """One row of the table: this work's per-sample values, as spread shows them."""
+    return dict(statement=text, section=section, paper=paper, ours=spread(values, digits), samples=len(values))
+
+
+def rattlers(mod: pd.DataFrame, paper) -> list[dict]:
+    """x0 of the cohesionless samples at P / K_N = 1e-5 (with and without RR) and at 1e-3 (section III A)."""
+    free = mod[mod.kind == "cohesionless"]
+    first = at_pressure(1e-5, key="p_over_kn")
+    return [statement("rattler fraction x0, cohesionless with RR, P / K_N = 1e-5", "III A", f"more than {paper('x0', 'cohesionless RR P/K_N=1e-5')[0]:g}",
+                      per_sample(free[free.rr.astype(bool)], "x0", first)),
+            statement("rattler fraction x0, cohesionless without RR, P / K_N = 1e-5", "III A", f"{paper('x0', 'cohesionless noRR P/K_N=1e-5')[0]:g}",
+                      per_sample(free[~free.rr.astype(bool)], "x0", first)),
+            statement("rattler fraction x0, cohesionless, P / K_N = 1e-3", "III A", f"{paper('x0', 'cohesionless P/K_N=1e-3')[0]:g}",
+                      per_sample(free, "x0", at_pressure(1e-3, key="p_over_kn")))]
+
+
+def contacts_gained(main: pd.DataFrame, paper) -> list[dict]:
+    """Contacts per disk at P* = 13.34 over those at 0.01, less 1, in %, per type 2 sample (section V A 2)."""
+    rows = []
+    for rr in (False, True):
+        gains = []
+        for _, g in main[(main.kind == "type2") & (main.rr == rr)].groupby("sample"):
+            lo, hi = structure.stage_at(g, 0.01), structure.stage_at(g, 13.34)
+            if lo is not None and hi is not None:
+                gains.append(100.0 * (hi.z_contacts / lo.z_contacts - 1.0))
+        rows.append(statement(f"contacts gained from P* = 0.01 to 13.34 (%), type 2 {'with' if rr else 'without'} RR", "V A 2",
+                              f"{paper('dz_plastic_collapse_percent', 'RR' if rr else 'noRR')[0]:g}", gains, digits=1))
+    return rows
+
+
+def distant_pairs(main: pd.DataFrame, paper) -> list[dict]:
+    """The largest share of distant attractions among the interactions over each cohesive sample's loading states and,
+    which the paper does not give, over its unloading ones (section V A 2)."""
+    t = main[main.kind.isin(["type1", "type2"])]
+    t = t.assign(share=t.n_distant / (t.z * t.n / 2.0))
+    largest = {b: list(t[t.branch == b].groupby("sample").share.max()) for b in ("load", "unload")}
+    return [statement("distant attractions / all interactions, the largest over the loading, types 1 and 2", "V A 2",
+                      f"below {paper('distant_pairs_fraction', 'cohesive')[0]:g}", largest["load"], digits=4),
+            statement("the same over the unloading", "V A 2", "-", largest["unload"], digits=4)]
+
+
+def reuss_ratio(mod: pd.DataFrame, paper) -> list[dict]:
+    """B / B^R (Eq. 16) of the type 2 samples at P* = 0.1 (section V B 3)."""
+    t = mod[mod.kind == "type2"]
+    t = t.assign(ratio=t.bulk / t.b_reuss)
+    return [statement(f"B / B^R at P* = 0.1, type 2 {'with' if rr else 'without'} RR", "V B 3", f"about {paper('B/B^R', 'cohesive P*~0.1')[0]:g}",
+                      per_sample(t[t.rr.astype(bool) == rr], "ratio", at_pressure(0.1)), digits=2) for rr in (False, True)]
+
+
+def energy_shares(mod: pd.DataFrame, paper) -> list[dict]:
+    """The fraction of the contacts that hold 95 % of the energy of a pressure step's increments (section V B 5)."""
+    t2, free = mod[mod.kind == "type2"], mod[mod.kind == "cohesionless"]
+    lo, hi = paper("contacts_for_95pct_energy", "cohesionless min")[0], paper("contacts_for_95pct_energy", "cohesionless max")[0]
+    return [statement("contacts holding 95 % of the energy, type 2 with RR, P* = 0.01 (Fig. 24's loose state)", "V B 5",
+                      f"{paper('contacts_for_95pct_energy', 'loose RR (Fig. 24)')[0]:g}", per_sample(t2[t2.rr.astype(bool)], "carrying_95", at_pressure(0.01))),
+            statement("the same, type 2 at P* = 13.34 (the densest states)", "V B 5", f"about {paper('contacts_for_95pct_energy', 'densest cohesive')[0]:g}",
+                      per_sample(t2, "carrying_95", at_pressure(13.34))),
+            statement("the same, cohesionless, the mean over each sample's states", "V B 5", f"{lo:g} to {hi:g}",
+                      list(free.groupby("sample").carrying_95.mean()) if len(free) else [])]
+
+
+def x22_of(g: pd.DataFrame, keep=lambda r: True) -> list[float]:
+    """x22 of the states of one sample's rows g that keep(row) takes and that have their state file."""
+    out = []
+    for _, r in g.iterrows():
+        path = Path(r.folder) / "states" / f"{r.stage}.npz"
+        if keep(r) and path.is_file():
+            out.append(contacts.x22(state_file.load(path)))
+    return out
+
+
+def chains(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) -> list[dict]:
+    """x22 in the mu_R/a = 0.005 type 2 samples (each sample's mean over its loading) and in the large-RR ones (the
+    largest and the smallest over each one's loading states with Phi from 0.4 to 0.5)."""
+    small = main[(main.kind == "type2") & (main.mur_over_a == 0.005) & (main.branch == "load")]
+    means = [float(np.mean(v)) for _, g in small.groupby("sample") if (v := x22_of(g))]
+    large = df[(df.n == n) & df.main_prep & (df.kind == "type2") & (df.mur_over_a == 0.5) & (df.branch == "load")] if len(df) else df
+    loose = [v for _, g in large.groupby("sample") if (v := x22_of(g, lambda r: 0.4 <= r.phi <= 0.5))]
+    lo, hi = paper("x22", "main series min")[0], paper("x22", "main series max")[0]
+    return [statement("x22, type 2 with mu_R/a = 0.005, the mean over each sample's loading", "V C", f"{lo:g} to {hi:g}", means),
+            statement("x22, type 2 with mu_R/a = 0.5, the largest over its loading states with Phi from 0.4 to 0.5", "V C",
+                      f"{paper('x22', 'large RR low P')[0]:g} (reached)", [max(v) for v in loose]),
+            statement("the same, the smallest", "V C", "-", [min(v) for v in loose])]
+
+
+#: the moduli columns the statements read, for an empty moduli table
+MODULI_COLUMNS = ["sample", "kind", "rr", "branch", "p_star", "p_over_kn", "x0", "bulk", "b_reuss", "carrying_95", "mechanism"]
+
+
+def rows(df: pd.DataFrame, tabs: dict, paper, n: int = PAPER_N) -> list[dict]:
+    """Every statement: dict(statement, section, paper, ours (spread's text), samples); none without samples."""
+    if df.empty:
+        return []
+    main = main_rows(df, n)
+    mod = elastic.main_series(tabs, df, n) if tabs else pd.DataFrame()
+    mod = mod[mod.mechanism.fillna("").astype(str) == ""] if len(mod) else pd.DataFrame(columns=MODULI_COLUMNS)
+    return [*rattlers(mod, paper), *contacts_gained(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
+            *energy_shares(mod, paper), *chains(main, df, paper, n)]
+
+
+def table(statements: list[dict]) -> list[str]:
+    lines = ["| statement | section | paper | this work (mean +- spread over the samples) | samples |", "|---|---|---|---|---|"]
+    return lines + [f"| {s['statement']} | {s['section']} | {s['paper']} | {s['ours']} | {s['samples']} |" for s in statements]
