@@ -44,7 +44,7 @@ import report_statements as statements  # noqa: E402
 import report_structure as structure  # noqa: E402
 import report_work as work  # noqa: E402
 import state as state_file  # noqa: E402
-from samples import PAPER_N, expected_stages, in_file_name, load_samples, superseded  # noqa: E402
+from samples import PAPER_N, SUPERSEDED, expected_stages, in_file_name, load_samples, superseded  # noqa: E402
 
 KIND_LABEL = {"type1": "type 1", "type2": "type 2", "cohesionless": "cohesionless"}
 
@@ -198,7 +198,7 @@ def standing(every: pd.DataFrame, results: Path) -> str:
     numerical studies (NUMERICS_STUDIES) by count of complete samples."""
     unstarted = work.unstarted_rows(results)
     done_rows = dict(tuple(every.groupby("folder"))) if len(every) else {}
-    folders = {Path(f) for f in done_rows} | {f.parent for pat in ("*/*/progress.json", "*/*/failure.json")
+    folders = {Path(f) for f in done_rows} | {f.parent for pat in ("*/*/progress.json", "*/*/failure.json", f"*/*/{SUPERSEDED}")
                                               for f in Path(results).glob(pat)}
     studies = sorted({f.parent.name for f in folders} | set(unstarted), key=lambda s: (s in NUMERICS_STUDIES, s))
     lines = ["| study | complete | under way (stages done / planned) | superseded | not started |", "|---|---|---|---|---|"]

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from samples import TABLES, case_of, default_numerics, parameters, planned_stages, superseded, twin
+from samples import SUPERSEDED, TABLES, case_of, default_numerics, parameters, planned_stages, superseded, twin
 from table import Row, check_table  # (plain Python: the rows of a table; samples puts yade-scripts/ on the path)
 from table import parameters as row_parameters
 
@@ -58,12 +58,12 @@ def step_speed(done) -> tuple[float, int]:
 
 def unstarted_rows(results: Path, tables: Path = TABLES) -> dict[str, tuple[int, list[Row]]]:
     """For each table under `tables` (by its name, that of its study's folder under `results`): its number of rows and
-    those with no finished stage, none under way and none failed yet."""
+    those with no finished stage, none under way, none failed yet and no other sample replacing them (samples.superseded)."""
     out = {}
     for table in sorted(Path(tables).glob("*.table")):
         rows = check_table(table)
         out[table.stem] = (len(rows), [r for r in rows if not any((Path(results) / table.stem / r.description / f).is_file()
-                                                                  for f in ("summary.csv", "progress.json", "failure.json"))])
+                                                                  for f in ("summary.csv", "progress.json", "failure.json", SUPERSEDED))])
     return out
 
 

@@ -1,6 +1,7 @@
 """The report's work left, on hand-built samples whose stages' steps and wall times are known."""
 import json
 
+import report
 import report_work as work
 from params import ContactLaw, Loading, Preparation
 from samples import load_samples
@@ -106,3 +107,17 @@ def test_the_steps_of_a_stage_under_way_give_the_samples_speed(tmp_path):
     lines = work.work_left(load_samples(tmp_path), tmp_path, tmp_path / "tables")
     row = next(l for l in lines if l.startswith("| series | paused |")).split(" | ")
     assert row[4:8] == ["ref", "none done: 1", "3.0", f"{3000 / 3600:.1f}"]
+
+
+def test_a_row_another_replaces_before_any_stage_is_neither_started_nor_left(tmp_path):
+    """Of two rows with no stage done, the one whose folder holds superseded.txt (its aggregation lost, another row
+    reruns it) is not listed as not started, and the study's line of the report lists it as superseded."""
+    tables = tmp_path / "tables"
+    tables.mkdir()
+    (tables / "series.table").write_text("description kind n seed mur_over_a\nlost 'type2' 400 3 0.005\nnew 'type2' 400 4 0.005\n")
+    (tmp_path / "series" / "lost").mkdir(parents=True)
+    (tmp_path / "series" / "lost" / "superseded.txt").write_text("by new\n")
+    n, missing = work.unstarted_rows(tmp_path, tables)["series"]
+    assert n == 2 and [r.description for r in missing] == ["new"]
+    # (the standing's not-started column comes from the project's own tables, which have no study "series")
+    assert "| series | 0 | - | lost | - |" in report.standing(load_samples(tmp_path), tmp_path)
