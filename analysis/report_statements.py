@@ -1,14 +1,15 @@
-"""The paper's numbers that only its text gives (sections III A, V A 2, V B 3, V B 5, V C), each against this work's
+"""The paper's numbers that only its text gives (sections II C, III A, V A 2, V B 3, V B 5, V C), each against this work's
 samples of Table II's cases at N = 1400 (the main series: the main preparation, mu_R/a = 0 or 0.005), and the sample
 with large RR (mu_R/a = 0.5) for x22: one row per statement, this work's value as the mean +- spread over the samples
 and its range over them.
 
+  isolated disks (II C)   share of the disks without any interaction in the cohesive samples' first state (P* = 0.01);
   x0 (III A)              rattler fraction of the cohesionless samples (coordination.backbone, in moduli.csv) in
                           their first state (P / K_N = 1e-5) and at P / K_N = 1e-3;
   contacts gained (V A 2) type 2, over the plastic collapse: contacts per disk (z_contacts, distant attractions left
                           out) at P* = 13.34 over those at P* = 0.01, less 1;
-  distant pairs (V A 2)   cohesive (types 1 and 2): distant attractions n_distant over all interactions z N / 2, the
-                          largest over each sample's loading states, and over its unloading ones;
+  distant pairs (V A 2)   cohesive (types 1 and 2): distant attractions n_distant in the first state, per 5600 disks;
+                          over all interactions z N / 2, the largest over each sample's loading states and unloading ones;
   B / B^R (V B 3)         type 2 at P* = 0.1, B^R of Eq. 16;
   95 % of the energy (V B 5) the fraction of the contacts that carry 95 % of the elastic energy of a pressure step's
                           force increments: type 2 with RR at P* = 0.01 (the loose state of Fig. 24), type 2 at
@@ -95,14 +96,34 @@ def contacts_gained(main: pd.DataFrame, paper) -> list[dict]:
 
 
 def distant_pairs(main: pd.DataFrame, paper) -> list[dict]:
-    """The largest share of distant attractions among the interactions over each cohesive sample's loading states and,
-    which the paper does not give, over its unloading ones (section V A 2)."""
+    """Distant attractions in each cohesive sample's first state (per 5600 disks, the paper's N there), their largest
+    share among the interactions over its loading states and, which the paper does not give, over its unloading ones
+    (section V A 2)."""
     t = main[main.kind.isin(["type1", "type2"])]
     t = t.assign(share=t.n_distant / (t.z * t.n / 2.0))
+    first = [float(g.n_distant.iloc[0] * 5600 / g.n.iloc[0]) for _, g in t[t.branch == "load"].groupby("sample")]
     largest = {b: list(t[t.branch == b].groupby("sample").share.max()) for b in ("load", "unload")}
-    return [statement("distant attractions / all interactions, the largest over the loading, types 1 and 2", "V A 2",
+    return [statement("distant attractions in the first state (P* = 0.01), per 5600 disks, types 1 and 2", "V A 2",
+                      f"typically {paper('distant_pairs_first', 'per 5600 disks')[0]:g}", first, digits=1),
+            statement("distant attractions / all interactions, the largest over the loading, types 1 and 2", "V A 2",
                       f"below {paper('distant_pairs_fraction', 'cohesive')[0]:g}", largest["load"], digits=4),
             statement("the same over the unloading", "V A 2", "-", largest["unload"], digits=4)]
+
+
+def isolated(main: pd.DataFrame, paper) -> list[dict]:
+    """The share of disks with no interaction at all in each cohesive sample's first state, type 1 and type 2 apart
+    (section II C: none, "because of the initial aggregation process")."""
+    rows = []
+    for kind, label in (("type1", "type 1"), ("type2", "type 2")):
+        shares = []
+        for _, g in main[(main.kind == kind) & (main.branch == "load")].groupby("sample"):
+            path = Path(g.folder.iloc[0]) / "states" / f"{g.stage.iloc[0]}.npz"
+            if path.is_file():
+                s = state_file.load(path)
+                shares.append(float((np.bincount(s.ids.ravel(), minlength=len(s.radius)) == 0).mean()))
+        rows.append(statement(f"disks with no interaction, first state (P* = 0.01), {label}", "II C",
+                              f"{paper('isolated_disks', 'cohesive')[0]:g} (none)", shares, digits=4))
+    return rows
 
 
 def reuss_ratio(mod: pd.DataFrame, paper) -> list[dict]:
@@ -160,7 +181,7 @@ def rows(df: pd.DataFrame, tabs: dict, paper, n: int = PAPER_N) -> list[dict]:
     main = main_rows(df, n)
     mod = elastic.main_series(tabs, df, n) if tabs else pd.DataFrame()
     mod = mod[mod.mechanism.fillna("").astype(str) == ""] if len(mod) else pd.DataFrame(columns=MODULI_COLUMNS)
-    return [*rattlers(mod, paper), *contacts_gained(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
+    return [*isolated(main, paper), *rattlers(mod, paper), *contacts_gained(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
             *energy_shares(mod, paper), *chains(main, df, paper, n)]
 
 

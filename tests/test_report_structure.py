@@ -515,7 +515,8 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     """Two type 2 RR samples at N = 1400 (each gaining 10 % and 20 % of its contacts from P* = 0.01 to 13.34, with
     distant attractions 1 % and 3 % of the interactions at most on the loading, 4 % on the unloading), whose states are
     square lattices with only the horizontal bonds as contacts: every disk has two contacts, x22 = 1; a large-RR sample
-    whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0); a sample at N = 400 that stays out."""
+    whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0); a type 1 sample without distant pairs whose
+    disk 0 has no interaction; a sample at N = 400 that stays out."""
     def rows(gain, distant):
         lo, hi, un = summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.78), summary_row("26-unload-p10", 10.0, 0.78, "unload")
         hi.update(z_contacts=4.0 * (1 + gain))
@@ -530,6 +531,12 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     write_sample(tmp_path / "series" / "large", ContactLaw(mur_over_a=0.5), Preparation(kind="type2", n=1400),
                  [summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.70)],
                  {"00-load-p0.01": lattice_state(n_side=4), "25-load-p13.34": strands})
+    full = lattice_state(n_side=4)
+    keep = ~(full.ids == 0).any(axis=1)  # disk 0 loses its four interactions: 1 disk in 16 with none
+    per_pair = ("ids", "branch", "normal", "contact", "fn_elastic", "fn_adhesive", "fn_viscous", "ft", "ft_viscous", "rolling_moment")
+    lone = State({k: (v[keep] if k in per_pair else v) for k, v in full.arrays.items()}, {})
+    write_sample(tmp_path / "series" / "t1", ContactLaw(), Preparation(kind="type1", n=1400), [summary_row("00-load-p0.01", 0.01, 0.7)],
+                 {"00-load-p0.01": lone})
     df = load_samples(tmp_path)
     kr = ContactLaw().kr_over_kn_a2
 
@@ -541,8 +548,12 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     got = {r["statement"]: r for r in report_statements.rows(df, tabs, report.paper)}
     assert got["contacts gained from P* = 0.01 to 13.34 (%), type 2 with RR"]["ours"] == "15.0 +- 7.1 (from 10.0 to 20.0)"
     assert got["contacts gained from P* = 0.01 to 13.34 (%), type 2 without RR"]["ours"] == "missing"
-    assert got["distant attractions / all interactions, the largest over the loading, types 1 and 2"]["ours"] == "0.0200 +- 0.0141 (from 0.0100 to 0.0300)"
+    assert got["distant attractions / all interactions, the largest over the loading, types 1 and 2"]["ours"] == "0.0133 +- 0.0153 (from 0.0000 to 0.0300)"
     assert got["the same over the unloading"]["ours"] == "0.0400 +- 0.0000 (from 0.0400 to 0.0400)"
+    # 28 and 84 distant pairs among 1400 disks, 0 in t1: 112, 336 and 0 per 5600
+    assert got["distant attractions in the first state (P* = 0.01), per 5600 disks, types 1 and 2"]["ours"] == "149.3 +- 171.1 (from 0.0 to 336.0)"
+    assert got["disks with no interaction, first state (P* = 0.01), type 1"]["ours"] == "0.0625 (one sample)"
+    assert got["disks with no interaction, first state (P* = 0.01), type 2"]["ours"] == "0.0000 +- 0.0000 (from 0.0000 to 0.0000)"
     assert got["B / B^R at P* = 0.1, type 2 with RR"]["ours"] == "2.50 +- 0.71 (from 2.00 to 3.00)"
     assert got["contacts holding 95 % of the energy, type 2 with RR, P* = 0.01 (Fig. 24's loose state)"]["samples"] == 2
     assert got["x22, type 2 with mu_R/a = 0.005, the mean over each sample's loading"]["ours"] == "1.000 +- 0.000 (from 1.000 to 1.000)"
