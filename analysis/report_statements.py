@@ -10,7 +10,7 @@ and its range over them.
                           out) at P* = 13.34 over those at P* = 0.01, less 1;
   distant pairs (V A 2)   cohesive (types 1 and 2): distant attractions n_distant in the first state, per 5600 disks;
                           over all interactions z N / 2, the largest over each sample's loading states and unloading ones;
-  B / B^R (V B 3)         type 2 at P* = 0.1, B^R of Eq. 16;
+  B / B^R (V B 3)         type 2 at P* = 0.1 and 13.34, B^R of Eq. 16;
   95 % of the energy (V B 5) the fraction of the contacts that carry 95 % of the elastic energy of a pressure step's
                           force increments: type 2 with RR at P* = 0.01 (the loose state of Fig. 24), type 2 at
                           P* = 13.34 (the densest), and every cohesionless state;
@@ -127,11 +127,17 @@ def isolated(main: pd.DataFrame, paper) -> list[dict]:
 
 
 def reuss_ratio(mod: pd.DataFrame, paper) -> list[dict]:
-    """B / B^R (Eq. 16) of the type 2 samples at P* = 0.1 (section V B 3)."""
+    """B / B^R (Eq. 16) of the type 2 samples at P* = 0.1 and, as the paper has it slightly decrease on compression,
+    at P* = 13.34 (section V B 3)."""
     t = mod[mod.kind == "type2"]
     t = t.assign(ratio=t.bulk / t.b_reuss)
-    return [statement(f"B / B^R at P* = 0.1, type 2 {'with' if rr else 'without'} RR", "V B 3", f"about {paper('B/B^R', 'cohesive P*~0.1')[0]:g}",
-                      per_sample(t[t.rr.astype(bool) == rr], "ratio", at_pressure(0.1)), digits=2) for rr in (False, True)]
+    rows = []
+    for rr in (False, True):
+        h = t[t.rr.astype(bool) == rr]
+        rows += [statement(f"B / B^R at P* = 0.1, type 2 {'with' if rr else 'without'} RR", "V B 3", f"about {paper('B/B^R', 'cohesive P*~0.1')[0]:g}",
+                           per_sample(h, "ratio", at_pressure(0.1)), digits=2),
+                 statement(f"the same at P* = 13.34, {'with' if rr else 'without'} RR", "V B 3", "slightly less", per_sample(h, "ratio", at_pressure(13.34)), digits=2)]
+    return rows
 
 
 def energy_shares(mod: pd.DataFrame, paper) -> list[dict]:
