@@ -136,7 +136,8 @@ def reuss_ratio(mod: pd.DataFrame, paper) -> list[dict]:
         h = t[t.rr.astype(bool) == rr]
         rows += [statement(f"B / B^R at P* = 0.1, type 2 {'with' if rr else 'without'} RR", "V B 3", f"about {paper('B/B^R', 'cohesive P*~0.1')[0]:g}",
                            per_sample(h, "ratio", at_pressure(0.1)), digits=2),
-                 statement(f"the same at P* = 13.34, {'with' if rr else 'without'} RR", "V B 3", "slightly less", per_sample(h, "ratio", at_pressure(13.34)), digits=2)]
+                 statement(f"the same at P* = 13.34, {'with' if rr else 'without'} RR", "V B 3", "slightly less",
+                           per_sample(h, "ratio", at_pressure(13.34)), digits=2)]
     return rows
 
 
