@@ -650,8 +650,13 @@ def glance_row(quantity: str, ref: float, ref_pm: float | None, mean: float | No
             f"{error_bar if mean is not None and err is not None else '-'} | {samples} | {deviation(mean, err, ref, ref_pm)} | {where} |")
 
 
+#: the pressures at which the glance compares the Eq. 8 curves (the ends of the cohesionless loading)
+EQ8_PRESSURES = (1e-5, 1.334e-3)
+
+
 def glance_eq8(eq8: list[dict]) -> list[str]:
-    """The glance's rows of Eq. 8 (z0*, K, beta of the cohesionless loading branches, structure.eq8_fits) at N = 1400."""
+    """The glance's rows of Eq. 8 (z0*, K, beta of the cohesionless loading branches, structure.eq8_fits) at N = 1400,
+    and the curves at EQ8_PRESSURES: the paper's Eq. 8 against the mean of each sample's (its own fit)."""
     lines = []
     for rr in (True, False):
         fitted = [r["fit"] for r in eq8 if r["rr"] == rr and r["branch"] == "load" and r["n"] == PAPER_N and r["fit"] is not None]
@@ -663,6 +668,12 @@ def glance_eq8(eq8: list[dict]) -> list[str]:
                 bar = "spread over samples"
             lines.append(glance_row(f"{quantity} of Eq. 8, cohesionless {'with' if rr else 'without'} RR, loading",
                                     *paper(quantity, structure.eq8_case(rr, "load")), m, e, bar, len(fitted), "Eq. 8", digits))
+        # K and beta go together: the curves, at both ends of the loading
+        ref = [paper(q, structure.eq8_case(rr, "load"))[0] for q in ("z0*", "K", "beta")]
+        for p_over_kn in EQ8_PRESSURES:
+            m, e, _ = mean_std([float(coordination.eq8(p_over_kn, f["z0_star"], f["k"], f["beta"])) for f in fitted])
+            lines.append(glance_row(f"z* of Eq. 8 at P/K_N = {p_over_kn:g}, cohesionless {'with' if rr else 'without'} RR, loading",
+                                    float(coordination.eq8(p_over_kn, *ref)), None, m, e, "spread over samples", len(fitted), "Eq. 8", 3))
     return lines
 
 
@@ -723,7 +734,9 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: li
                                     None if f is None else getattr(f, key), err.get(key), bar, n, "Table III", digits))
     lines += glance_eq8(eq8) + glance_table_iv(iv) + glance_geometry(geo)
     return lines + ["", "Deviation: in units of the combined error bars where both have one, else the plain difference. "
-                    "Each section discusses its own numbers; the mean Eq. 11 fits take every sample whose loading branch is complete; Table IV's "
+                    "Each section discusses its own numbers; the mean Eq. 11 fits take every sample whose loading branch is complete; Eq. 8's "
+                    "K and beta go together (a larger K with a larger beta draws nearly the same curve), hence its curves at both ends of "
+                    "the loading; Table IV's "
                     "changes are those of one pressure step, which vary much from sample to sample (its section)."]
 
 

@@ -164,7 +164,8 @@ def test_the_mean_eq11_fit_takes_every_complete_loading_branch_even_one_undeterm
 
 def test_the_glance_averages_eq8_over_the_cohesionless_samples_of_the_paper_n():
     """Two samples whose z*(P/K_N) follow Eq. 8 with the paper's with-RR loading values, plus a small noise: the
-    glance's mean fits are those values; a sample of another N and one not fitted are left out."""
+    glance's mean fits are those values, and so are its curves at both ends of the loading; a sample of another N and
+    one not fitted are left out."""
     p = 1e-5 * 10 ** (np.arange(18) / 8)
     truth = dict(z0_star=3.031, k=3.5, beta=0.34)
     rng = np.random.default_rng(3)
@@ -179,6 +180,11 @@ def test_the_glance_averages_eq8_over_the_cohesionless_samples_of_the_paper_n():
         assert mean == pytest.approx(truth[key], abs=tolerance)
         assert spread == pytest.approx(abs(fits[0][key] - fits[1][key]) / np.sqrt(2), abs=10 ** -(2 if key != "z0_star" else 3))
         assert cells[4] == "spread over samples" and cells[5] == "2"
+    for p_over_kn in report.EQ8_PRESSURES:  # the curves: the paper's Eq. 8 against the mean of the two fits, at both ends
+        cells = rows[f"z* of Eq. 8 at P/K_N = {p_over_kn:g}, cohesionless with RR, loading"]
+        assert float(cells[2]) == pytest.approx(coordination.eq8(p_over_kn, *truth.values()), abs=5e-4)
+        assert float(cells[3].split("+-")[0]) == pytest.approx(float(cells[2]), abs=1e-3) and cells[5] == "2"
+    assert rows["z* of Eq. 8 at P/K_N = 1e-05, cohesionless without RR, loading"][3] == "missing"
     assert rows["z0* of Eq. 8, cohesionless without RR, loading"][3] == "missing"
     assert rows["dPhi (%) from P* = 0.177 to 0.237, type 2, mu_R/a = 0.005"][3] == "missing"
 
