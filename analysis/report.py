@@ -650,6 +650,25 @@ def glance_row(quantity: str, ref: float, ref_pm: float | None, mean: float | No
             f"{error_bar if mean is not None and err is not None else '-'} | {samples} | {deviation(mean, err, ref, ref_pm)} | {where} |")
 
 
+#: the pressures at which the glance compares the consolidation curves with the paper's Eq. 11 (regimes II and III)
+EQ11_PRESSURES = (0.1, 1.0, 13.34)
+
+
+def glance_eq11_curve(df: pd.DataFrame) -> list[str]:
+    """The consolidation curve at EQ11_PRESSURES: Phi of the paper's Eq. 11 (its Table III fit) against the mean of the
+    type 2 samples' Phi there (loading, main preparation, N = 1400), for each mu_R/a of Table III."""
+    lines = []
+    for mur in TABLE_III_MUR:
+        sel = df[(df.kind == "type2") & df.main_prep & (df.mur_over_a == mur) & (df.n == PAPER_N)] if len(df) else df
+        for p_star in EQ11_PRESSURES:
+            rows = [r for _, g in (sel.groupby("sample") if len(sel) else []) if (r := structure.stage_at(g, p_star)) is not None]
+            m, e, n = mean_std([float(r.phi) for r in rows])
+            ref = 1.0 / float(consolidation.eq11(p_star, **eq11_of(f"mu_R/a={mur:g}")))
+            lines.append(glance_row(f"Phi at P* = {p_star:g} (loading), type 2, mu_R/a = {mur:g}", ref, None, m, e,
+                                    "spread over samples", n, "Table III", 4))
+    return lines
+
+
 #: the pressures at which the glance compares the Eq. 8 curves (the ends of the cohesionless loading)
 EQ8_PRESSURES = (1e-5, 1.334e-3)
 
@@ -709,7 +728,8 @@ def glance_geometry(geo: pd.DataFrame) -> list[str]:
 
 def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: list[dict], geo: pd.DataFrame) -> list[str]:
     """The paper's headline numbers at its N = 1400 beside this work's, from the sections that compare them: Table II
-    (Phi at the lowest pressure), Phi_max of the full cycle (section III B), the Eq. 11 fits of Table III, Eq. 8's fits
+    (Phi at the lowest pressure), Phi_max of the full cycle (section III B), the Eq. 11 fits of Table III and its curve
+    (glance_eq11_curve), Eq. 8's fits
     to the cohesionless loading branches (section III A), Table IV's contact changes in type 2 samples and section IV's
     fractal dimension.  ii, fits, eq8, iv and geo: table_ii_rows, table_iii_fits, structure.eq8_fits,
     structure.table_iv_changes and geometry.measure of df."""
@@ -732,7 +752,7 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: li
         for quantity, key, digits in (("lambda", "lam", 3), ("alpha", "alpha", 2), ("P1*", "p1", 3), ("Phi_max", "phi_max", 4)):
             lines.append(glance_row(f"{quantity} of Eq. 11, mu_R/a = {mur:g}", *paper(quantity, f"mu_R/a={mur:g}"),
                                     None if f is None else getattr(f, key), err.get(key), bar, n, "Table III", digits))
-    lines += glance_eq8(eq8) + glance_table_iv(iv) + glance_geometry(geo)
+    lines += glance_eq11_curve(df) + glance_eq8(eq8) + glance_table_iv(iv) + glance_geometry(geo)
     return lines + ["", "Deviation: in units of the combined error bars where both have one, else the plain difference. "
                     "Each section discusses its own numbers; the mean Eq. 11 fits take every sample whose loading branch is complete; Eq. 8's "
                     "K and beta go together (a larger K with a larger beta draws nearly the same curve), hence its curves at both ends of "

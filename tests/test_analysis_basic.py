@@ -6,10 +6,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import consolidation
 import coordination
 import report
-from params import ContactLaw
+from params import ContactLaw, Preparation
+from samples import load_samples
 from state import State
+from test_report_structure import summary_row, write_sample
 
 
 def chain_state(fn, contact=None):
@@ -220,3 +223,17 @@ def test_within_cached_a_state_file_is_read_once_and_again_once_rewritten(tmp_pa
         assert state.load(other) is kept
         state.load(path)  # drops other's
         assert state.load(other) is not kept
+
+
+def test_the_glance_compares_the_consolidation_curve_with_the_papers_eq11_at_three_pressures(tmp_path):
+    """Two type 2 samples with mu_R/a = 0.005 whose Phi lies 0.01 above and below the paper's Eq. 11 at P* = 0.1, 1
+    and 13.34: the glance's mean is Eq. 11's Phi, its spread 0.01 sqrt(2); no sample without RR: missing."""
+    curve = {p: 1.0 / float(consolidation.eq11(p, **report.eq11_of("mu_R/a=0.005"))) for p in report.EQ11_PRESSURES}
+    for name, shift in (("a", 0.01), ("b", -0.01)):
+        rows = [summary_row(f"{k:02d}-load-p{p:.4g}", p, curve[p] + shift) for k, p in enumerate(report.EQ11_PRESSURES)]
+        write_sample(tmp_path / "series" / name, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=1400), rows, {})
+    rows = {c[1]: c for c in ([x.strip() for x in l.split("|")] for l in report.glance_eq11_curve(load_samples(tmp_path)))}
+    for p in report.EQ11_PRESSURES:
+        cells = rows[f"Phi at P* = {p:g} (loading), type 2, mu_R/a = 0.005"]
+        assert cells[2] == f"{curve[p]:.4f}" and cells[3] == f"{curve[p]:.4f} +- {0.01 * np.sqrt(2):.4f}" and cells[5] == "2"
+    assert rows["Phi at P* = 1 (loading), type 2, mu_R/a = 0"][3] == "missing"
