@@ -1,4 +1,4 @@
-"""The paper's numbers that only its text gives (sections II C, III A, V A 2, V B 3, V B 5, V C), each against this work's
+"""The paper's numbers that only its text gives (sections II C, III A, V A 2, V A 4, V B 3, V B 5, V C), each against this work's
 samples of Table II's cases at N = 1400 (the main series: the main preparation, mu_R/a = 0 or 0.005), and the sample
 with large RR (mu_R/a = 0.5) for x22: one row per statement, this work's value as the mean +- spread over the samples
 and its range over them.
@@ -14,6 +14,8 @@ and its range over them.
   95 % of the energy (V B 5) the fraction of the contacts that carry 95 % of the elastic energy of a pressure step's
                           force increments: type 2 with RR at P* = 0.01 (the loose state of Fig. 24), type 2 at
                           P* = 13.34 (the densest), and every cohesionless state;
+  forces (V C, V A 4)     with mu_R/a = 0.5 and 0: P(N) of the contacts just beyond N = F0/5 and -F0/10 at P* = 0.01,
+                          P(N) from -F0 to -0.9 F0 at P* = 1; without RR, the largest N after the cycle;
   x22 (V C)               contacts joining two disks of two contacts each (contacts.x22): every state of the
                           mu_R/a = 0.005 type 2 samples' loading, and the largest and smallest over the mu_R/a = 0.5
                           samples' loading states with Phi from 0.4 to 0.5.
@@ -177,6 +179,48 @@ def chains(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) -> lis
             statement("the same, the smallest", "V C", "-", [min(v) for v in loose])]
 
 
+def contact_forces(g: pd.DataFrame, stage_of) -> np.ndarray | None:
+    """The total normal forces N / F0 of the contacts of the state stage_of(g) picks (a summary row, None: none), or None
+    without it or its file."""
+    r = stage_of(g)
+    path = None if r is None else Path(r.folder) / "states" / f"{r.stage}.npz"
+    if path is None or not path.is_file():
+        return None
+    s = state_file.load(path)
+    return s.fn[s.contact]
+
+
+def last_unload(p_star: float):
+    """A pick: the sample's last unloading row at p_star (the end of its cycle)."""
+    def pick(g):
+        rows = g[(g.branch == "unload") & ((g.p_star / p_star - 1).abs() < 2e-3)]
+        return None if rows.empty else rows.iloc[-1]
+    return pick
+
+
+def force_shapes(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) -> list[dict]:
+    """Section V C's force distributions with large RR, each beside the main series' samples without RR (Fig. 18's), and section V A 4's
+    largest force left after the cycle: P(N) just beyond F0/5 and -F0/10 (over 0.2 <= N/F0 < 0.3 and -0.2 <= N/F0 < -0.1) at P* = 0.01; P(N) over
+    -F0 <= N < -0.9 F0 (the contacts there over 0.1 F0) at P* = 1; the largest N / F0 at P* = 0.01 after the cycle."""
+    large = df[(df.n == n) & df.main_prep & (df.kind == "type2") & (df.mur_over_a == 0.5)] if len(df) else df
+    free = main[(main.kind == "type2") & (main.mur_over_a == 0.0)]
+
+    def values(t, pick, measure):
+        return [measure(f) for _, g in t.groupby("sample") if (f := contact_forces(g, pick)) is not None and len(f)]
+    tails = lambda f: float((((f >= 0.2) & (f < 0.3)) | ((f >= -0.2) & (f < -0.1))).mean() / 0.2)  # noqa: E731
+    edge = lambda f: float(((f >= -1.0) & (f < -0.9)).mean() / 0.1)  # noqa: E731
+    low, one = at_pressure(0.01), at_pressure(1.0)
+    lo, hi = paper("largest force after the cycle", "noRR min")[0], paper("largest force after the cycle", "noRR max")[0]
+    return [statement("P(N) just beyond F0/5 and -F0/10 (N/F0 from 0.2 to 0.3 and -0.2 to -0.1), type 2 with mu_R/a = 0.5, P* = 0.01", "V C",
+                      f"extremely scarce (P(N) about {paper('P(N) tails', 'large RR P*=0.01')[0]:g} there)", values(large, low, tails), digits=4),
+            statement("the same, without RR", "V C", "wider", values(free, low, tails), digits=4),
+            statement("P(N) from -F0 to -0.9 F0 (per F0), type 2 with mu_R/a = 0.5, P* = 1", "V C",
+                      f"below {paper('P(N) near -F0', 'large RR P*=1')[0]:g}", values(large, one, edge), digits=4),
+            statement("the same, without RR", "V C", "much larger (Fig. 18)", values(free, one, edge), digits=4),
+            statement("the largest N / F0 after the cycle (P* = 0.01, unloading), type 2 without RR", "V A 4", f"{lo:g} or {hi:g}",
+                      values(free, last_unload(0.01), lambda f: float(f.max())), digits=2)]
+
+
 #: the moduli columns the statements read, for an empty moduli table
 MODULI_COLUMNS = ["sample", "kind", "rr", "branch", "p_star", "p_over_kn", "x0", "bulk", "b_reuss", "carrying_95", "mechanism"]
 
@@ -189,7 +233,7 @@ def rows(df: pd.DataFrame, tabs: dict, paper, n: int = PAPER_N) -> list[dict]:
     mod = elastic.main_series(tabs, df, n) if tabs else pd.DataFrame()
     mod = mod[mod.mechanism.fillna("").astype(str) == ""] if len(mod) else pd.DataFrame(columns=MODULI_COLUMNS)
     return [*isolated(main, paper), *rattlers(mod, paper), *contacts_gained(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
-            *energy_shares(mod, paper), *chains(main, df, paper, n)]
+            *energy_shares(mod, paper), *chains(main, df, paper, n), *force_shapes(main, df, paper, n)]
 
 
 def table(statements: list[dict]) -> list[str]:

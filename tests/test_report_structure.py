@@ -515,7 +515,7 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     """Two type 2 RR samples at N = 1400 (each gaining 10 % and 20 % of its contacts from P* = 0.01 to 13.34, with
     distant attractions 1 % and 3 % of the interactions at most on the loading, 4 % on the unloading), whose states are
     square lattices with only the horizontal bonds as contacts: every disk has two contacts, x22 = 1; a large-RR sample
-    whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0); a type 1 sample without distant pairs whose
+    whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0), with known normal forces; a type 1 sample without distant pairs whose
     disk 0 has no interaction; a sample at N = 400 that stays out."""
     def rows(gain, distant):
         lo, hi, un = summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.78), summary_row("26-unload-p10", 10.0, 0.78, "unload")
@@ -530,7 +530,7 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
                      {"00-load-p0.01": strands, "25-load-p13.34": strands})
     write_sample(tmp_path / "series" / "large", ContactLaw(mur_over_a=0.5), Preparation(kind="type2", n=1400),
                  [summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.70)],
-                 {"00-load-p0.01": lattice_state(n_side=4), "25-load-p13.34": strands})
+                 {"00-load-p0.01": lattice_state(n_side=4, fn=np.repeat([0.25, -0.15, 0.0, 0.0], m // 4)), "25-load-p13.34": strands})
     full = lattice_state(n_side=4)
     keep = ~(full.ids == 0).any(axis=1)  # disk 0 loses its four interactions: 1 disk in 16 with none
     per_pair = ("ids", "branch", "normal", "contact", "fn_elastic", "fn_adhesive", "fn_viscous", "ft", "ft_viscous", "rolling_moment")
@@ -559,3 +559,7 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     assert got["x22, type 2 with mu_R/a = 0.005, the mean over each sample's loading"]["ours"] == "1.000 +- 0.000 (from 1.000 to 1.000)"
     assert got["x22, type 2 with mu_R/a = 0.5, the largest over its loading states with Phi from 0.4 to 0.5"]["ours"] == "0.000 (one sample)"
     assert got["rattler fraction x0, cohesionless, P / K_N = 1e-3"]["ours"] == "missing"
+    # the large-RR gel at P* = 0.01: a quarter of its contacts at N = 0.25 F0, a quarter at -0.15 F0: P(N) = 0.5 / 0.2
+    tails = next(r for k, r in got.items() if k.startswith("P(N) just beyond F0/5"))
+    assert tails["ours"] == "2.5000 (one sample)"
+    assert got["the largest N / F0 after the cycle (P* = 0.01, unloading), type 2 without RR"]["ours"] == "missing"
