@@ -870,8 +870,9 @@ def write(results: Path, out: Path) -> Path:
                   standing(every, results), "",
                   "## The paper's numbers at a glance", "", *glance(ii, pooled, fits, eq8, iv, geo), "",
                   "### The numbers of the paper's text", "",
-                  "Sections III A to V C state these in words, without error bars (report_statements.py says which states each "
-                  "compares; main series at N = 1400).", "",
+                  "Sections II C to V C state these in words, without error bars (report_statements.py says which states each "
+                  "compares): the main series at N = 1400, and the large-RR sample (mu_R/a = 0.5) where the paper speaks of it. "
+                  "Forces N in units of F0, compression positive.", "",
                   *statements.table(statements.rows(pooled, tabs, paper)), "",
                   "## Samples and provenance", "", provenance(every), "",
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
