@@ -128,3 +128,16 @@ def test_the_strain_rate_never_exceeds_the_inertia_parameter_limit():
         rates.append(max(abs(O.cell.velGrad[0, 0]), abs(O.cell.velGrad[1, 1])))
     assert max(rates) == pytest.approx(0.05, rel=1e-9)  # eps_dot_max T0 = I_a, reached, never passed
     assert O.cell.velGrad[2, 2] == 0 and O.cell.hSize[2, 2] == scene.OUT_OF_PLANE
+
+
+@pytest.mark.parametrize("gap,sizes", [(-1e-6, [2, 1]), (5e-4, [1, 1, 1])])
+def test_cluster_sizes_count_the_disks_of_each_cluster_largest_first(gap, sizes):
+    two_disks_across_the_boundary(gap)
+    assert measure.cluster_sizes() == sizes
+    assert preparation.clusters_text(sizes) == f"{len(sizes)} clusters ({' + '.join(map(str, sizes))} disks)"
+
+
+def test_the_aggregations_progress_names_the_sizes_of_the_last_clusters_only():
+    assert preparation.clusters_text([1389, 11]) == "2 clusters (1389 + 11 disks)"
+    assert preparation.clusters_text([1000, 300, 50, 30, 20]) == "5 clusters (the largest 1000 disks)"
+    assert preparation.clusters_text([1400]) == "1 cluster"

@@ -83,8 +83,8 @@ def coordination() -> dict:
     return dict(z=2.0 * (contacts + distant) / n, z_contacts=2.0 * contacts / n, n_distant=distant)
 
 
-def cluster_count() -> int:
-    """Number of clusters of disks connected through contacts (periodic images included)."""
+def cluster_sizes() -> list[int]:
+    """Sizes of the clusters of disks connected through contacts (periodic images included), largest first."""
     parent = {b.id: b.id for b in disks()}
 
     def root(k):
@@ -98,4 +98,13 @@ def cluster_count() -> int:
             r1, r2 = root(i.id1), root(i.id2)
             if r1 != r2:
                 parent[r1] = r2
-    return len({root(k) for k in parent})
+    sizes = {}
+    for k in parent:
+        r = root(k)
+        sizes[r] = sizes.get(r, 0) + 1
+    return sorted(sizes.values(), reverse=True)
+
+
+def cluster_count() -> int:
+    """Number of clusters of disks connected through contacts (periodic images included)."""
+    return len(cluster_sizes())

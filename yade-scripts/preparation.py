@@ -59,6 +59,14 @@ def maxwellian(v0: float, rng: np.random.Generator) -> None:
         b.state.vel = Vector3(float(vx), float(vy), 0)
 
 
+def clusters_text(sizes: list[int]) -> str:
+    """The aggregation's progress: the number of clusters and, when few are left, their sizes (a small cluster far
+    from the rest can take thousands of T0 to drift into it)."""
+    if len(sizes) == 1:
+        return "1 cluster"
+    return f"{len(sizes)} clusters" + (f" ({' + '.join(map(str, sizes))} disks)" if len(sizes) <= 4 else f" (the largest {sizes[0]} disks)")
+
+
 def aggregate(loading: Loading, label: str = "aggregation", pauses: pause.Pauses = pause.NONE) -> None:
     """Run in the fixed cell until one cluster remains; pauses: see compression.equilibrate."""
     what = "aggregation into a single cluster"
@@ -71,9 +79,9 @@ def aggregate(loading: Loading, label: str = "aggregation", pauses: pause.Pauses
     counts = {}
 
     def one_cluster():
-        counts["n"] = measure.cluster_count()
-        return counts["n"] == 1, counts["n"]
+        counts["sizes"] = measure.cluster_sizes()
+        return len(counts["sizes"]) == 1, len(counts["sizes"])
 
     compression.run_checking(one_cluster, interval, round(loading.aggregation_time / O.dt), what,
-                             lambda: progress(f"{counts['n']} clusters"), pauses=pauses,
+                             lambda: progress(clusters_text(counts["sizes"])), pauses=pauses,
                              pause_steps=round(loading.pause_interval / O.dt), state=state)
