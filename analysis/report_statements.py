@@ -8,6 +8,7 @@ and its range over them.
                           their first state (P / K_N = 1e-5) and at P / K_N = 1e-3;
   contacts gained (V A 2) type 2, over the plastic collapse: contacts per disk (z_contacts, distant attractions left
                           out) at P* = 13.34 over those at P* = 0.01, less 1;
+  cohesionless gain (V A 2) z and Phi gained over the cohesionless loading (first to last state);
   distant pairs (V A 2)   cohesive (types 1 and 2): distant attractions n_distant in the first state, per 5600 disks;
                           over all interactions z N / 2, the largest over each sample's loading states and unloading ones;
   B / B^R (V B 3)         type 2 at P* = 0.1 and 13.34, B^R of Eq. 16;
@@ -95,6 +96,17 @@ def contacts_gained(main: pd.DataFrame, paper) -> list[dict]:
         rows.append(statement(f"contacts gained from P* = 0.01 to 13.34 (%), type 2 {'with' if rr else 'without'} RR", "V A 2",
                               f"{paper('dz_plastic_collapse_percent', 'RR' if rr else 'noRR')[0]:g}", gains, digits=1))
     return rows
+
+
+def cohesionless_gain(main: pd.DataFrame, paper) -> list[dict]:
+    """z and Phi gained over each cohesionless sample's loading, from its first state to its last (section V A 2: z
+    up by more than 10% for minute density increases, against the few % of the cohesive collapse)."""
+    t = main[(main.kind == "cohesionless") & (main.branch == "load")]
+    z = [100.0 * (g.z.iloc[-1] / g.z.iloc[0] - 1.0) for _, g in t.groupby("sample")]
+    phi = [float(g.phi.iloc[-1] - g.phi.iloc[0]) for _, g in t.groupby("sample")]
+    return [statement("z gained over the cohesionless loading, its first state to its last (%)", "V A 2",
+                      f"more than {paper('dz_cohesionless_percent', 'loading')[0]:g}", z, digits=1),
+            statement("Phi gained there", "V A 2", "minute", phi, digits=4)]
 
 
 def distant_pairs(main: pd.DataFrame, paper) -> list[dict]:
@@ -232,7 +244,7 @@ def rows(df: pd.DataFrame, tabs: dict, paper, n: int = PAPER_N) -> list[dict]:
     main = main_rows(df, n)
     mod = elastic.main_series(tabs, df, n) if tabs else pd.DataFrame()
     mod = mod[mod.mechanism.fillna("").astype(str) == ""] if len(mod) else pd.DataFrame(columns=MODULI_COLUMNS)
-    return [*isolated(main, paper), *rattlers(mod, paper), *contacts_gained(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
+    return [*isolated(main, paper), *rattlers(mod, paper), *contacts_gained(main, paper), *cohesionless_gain(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
             *energy_shares(mod, paper), *chains(main, df, paper, n), *force_shapes(main, df, paper, n)]
 
 

@@ -516,7 +516,8 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     distant attractions 1 % and 3 % of the interactions at most on the loading, 4 % on the unloading), whose states are
     square lattices with only the horizontal bonds as contacts: every disk has two contacts, x22 = 1; a large-RR sample
     whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0), with known normal forces; a type 1 sample without distant pairs whose
-    disk 0 has no interaction; a sample at N = 400 that stays out."""
+    disk 0 has no interaction; a cohesionless sample whose z goes from 2.5 to 2.9 as Phi gains 0.004; a sample at
+    N = 400 that stays out."""
     def rows(gain, distant):
         lo, hi, un = summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.78), summary_row("26-unload-p10", 10.0, 0.78, "unload")
         hi.update(z_contacts=4.0 * (1 + gain))
@@ -537,6 +538,8 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     lone = State({k: (v[keep] if k in per_pair else v) for k, v in full.arrays.items()}, {})
     write_sample(tmp_path / "series" / "t1", ContactLaw(), Preparation(kind="type1", n=1400), [summary_row("00-load-p0.01", 0.01, 0.7)],
                  {"00-load-p0.01": lone})
+    free = [dict(summary_row(f"0{k}-load-p{p:g}", p, phi, f0=0.0), z=z) for k, (p, phi, z) in enumerate(((1.0, 0.8, 2.5), (10.0, 0.802, 2.7), (133.4, 0.804, 2.9)))]
+    write_sample(tmp_path / "series" / "free", ContactLaw(cohesive=False), Preparation(kind="cohesionless", n=1400), free, {})
     df = load_samples(tmp_path)
     kr = ContactLaw().kr_over_kn_a2
 
@@ -563,3 +566,5 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     tails = next(r for k, r in got.items() if k.startswith("P(N) just beyond F0/5"))
     assert tails["ours"] == "2.5000 (one sample)"
     assert got["the largest N / F0 after the cycle (P* = 0.01, unloading), type 2 without RR"]["ours"] == "missing"
+    assert got["z gained over the cohesionless loading, its first state to its last (%)"]["ours"] == "16.0 (one sample)"  # 2.5 -> 2.9
+    assert got["Phi gained there"]["ours"] == "0.0040 (one sample)"
