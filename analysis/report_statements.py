@@ -6,8 +6,9 @@ and its range over them.
   isolated disks (II C)   share of the disks without any interaction in the cohesive samples' first state (P* = 0.01);
   x0 (III A)              rattler fraction of the cohesionless samples (coordination.backbone, in moduli.csv) in
                           their first state (P / K_N = 1e-5) and at P / K_N = 1e-3;
+  z* range (III A)        the backbone coordination's largest over its smallest over each cohesionless cycle;
   contacts gained (V A 2) type 2, over the plastic collapse: contacts per disk (z_contacts, distant attractions left
-                          out) at P* = 13.34 over those at P* = 0.01, less 1;
+                          out) at P* = 13.34 over those at P* = 0.01, less 1, and the same of Phi;
   cohesionless gain (V A 2) z and Phi gained over the cohesionless loading (first to last state);
   distant pairs (V A 2)   cohesive (types 1 and 2): distant attractions n_distant in the first state, per 5600 disks;
                           over all interactions z N / 2, the largest over each sample's loading states and unloading ones;
@@ -84,17 +85,30 @@ def rattlers(mod: pd.DataFrame, paper) -> list[dict]:
                       per_sample(free, "x0", at_pressure(1e-3, key="p_over_kn")))]
 
 
+def backbone_range(mod: pd.DataFrame, paper) -> list[dict]:
+    """How much the backbone coordination z* varies over each cohesionless sample's cycle, its largest over its
+    smallest less 1, in % (section III A: about 10%)."""
+    free = mod[mod.kind == "cohesionless"]
+    spans = [100.0 * (g.z_star.max() / g.z_star.min() - 1.0) for _, g in free.groupby("sample")] if len(free) else []
+    return [statement("z* over the cohesionless cycle, largest / smallest - 1 (%)", "III A",
+                      f"about {paper('dz_star_cohesionless_percent', 'cycle')[0]:g}", spans, digits=1)]
+
+
 def contacts_gained(main: pd.DataFrame, paper) -> list[dict]:
-    """Contacts per disk at P* = 13.34 over those at 0.01, less 1, in %, per type 2 sample (section V A 2)."""
+    """Contacts per disk at P* = 13.34 over those at 0.01, less 1, in %, per type 2 sample, and the same of Phi
+    (section V A 2)."""
     rows = []
     for rr in (False, True):
         gains = []
         for _, g in main[(main.kind == "type2") & (main.rr == rr)].groupby("sample"):
             lo, hi = structure.stage_at(g, 0.01), structure.stage_at(g, 13.34)
             if lo is not None and hi is not None:
-                gains.append(100.0 * (hi.z_contacts / lo.z_contacts - 1.0))
-        rows.append(statement(f"contacts gained from P* = 0.01 to 13.34 (%), type 2 {'with' if rr else 'without'} RR", "V A 2",
-                              f"{paper('dz_plastic_collapse_percent', 'RR' if rr else 'noRR')[0]:g}", gains, digits=1))
+                gains.append((100.0 * (hi.z_contacts / lo.z_contacts - 1.0), 100.0 * (hi.phi / lo.phi - 1.0)))
+        label = "with" if rr else "without"
+        rows += [statement(f"contacts gained from P* = 0.01 to 13.34 (%), type 2 {label} RR", "V A 2",
+                           f"{paper('dz_plastic_collapse_percent', 'RR' if rr else 'noRR')[0]:g}", [g[0] for g in gains], digits=1),
+                 statement(f"Phi gained there (%), {label} RR", "V A 2", f"more than {paper('dphi_plastic_collapse_percent', 'type 2')[0]:g}",
+                           [g[1] for g in gains], digits=1)]
     return rows
 
 
@@ -234,7 +248,7 @@ def force_shapes(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) 
 
 
 #: the moduli columns the statements read, for an empty moduli table
-MODULI_COLUMNS = ["sample", "kind", "rr", "branch", "p_star", "p_over_kn", "x0", "bulk", "b_reuss", "carrying_95", "mechanism"]
+MODULI_COLUMNS = ["sample", "kind", "rr", "branch", "p_star", "p_over_kn", "x0", "z_star", "bulk", "b_reuss", "carrying_95", "mechanism"]
 
 
 def rows(df: pd.DataFrame, tabs: dict, paper, n: int = PAPER_N) -> list[dict]:
@@ -244,7 +258,7 @@ def rows(df: pd.DataFrame, tabs: dict, paper, n: int = PAPER_N) -> list[dict]:
     main = main_rows(df, n)
     mod = elastic.main_series(tabs, df, n) if tabs else pd.DataFrame()
     mod = mod[mod.mechanism.fillna("").astype(str) == ""] if len(mod) else pd.DataFrame(columns=MODULI_COLUMNS)
-    return [*isolated(main, paper), *rattlers(mod, paper), *contacts_gained(main, paper), *cohesionless_gain(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
+    return [*isolated(main, paper), *rattlers(mod, paper), *backbone_range(mod, paper), *contacts_gained(main, paper), *cohesionless_gain(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
             *energy_shares(mod, paper), *chains(main, df, paper, n), *force_shapes(main, df, paper, n)]
 
 

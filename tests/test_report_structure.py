@@ -551,6 +551,7 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     got = {r["statement"]: r for r in report_statements.rows(df, tabs, report.paper)}
     assert got["contacts gained from P* = 0.01 to 13.34 (%), type 2 with RR"]["ours"] == "15.0 +- 7.1 (from 10.0 to 20.0)"
     assert got["contacts gained from P* = 0.01 to 13.34 (%), type 2 without RR"]["ours"] == "missing"
+    assert got["Phi gained there (%), with RR"]["ours"] == "73.3 +- 0.0 (from 73.3 to 73.3)"  # 0.45 -> 0.78
     assert got["distant attractions / all interactions, the largest over the loading, types 1 and 2"]["ours"] == "0.0133 +- 0.0153 (from 0.0000 to 0.0300)"
     assert got["the same over the unloading"]["ours"] == "0.0400 +- 0.0000 (from 0.0400 to 0.0400)"
     # 28 and 84 distant pairs among 1400 disks, 0 in t1: 112, 336 and 0 per 5600
