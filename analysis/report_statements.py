@@ -1,7 +1,7 @@
-"""The paper's numbers that only its text gives (sections II C, III A, V A 2, V A 4, V B 3, V B 5, V C), each against this work's
-samples of Table II's cases at N = 1400 (the main series: the main preparation, mu_R/a = 0 or 0.005), and the sample
-with large RR (mu_R/a = 0.5) for x22: one row per statement, this work's value as the mean +- spread over the samples
-and its range over them.
+"""The paper's numbers that only its text gives (sections II C, III A, V A 2, V A 4, V B 3, V B 5, V C), each against
+this work's samples of Table II's cases at N = 1400 (the main series: the main preparation, mu_R/a = 0 or 0.005), and
+the sample with large RR (mu_R/a = 0.5) for x22 and its forces: one row per statement, this work's value as the mean
++- spread over the samples and its range over them.
 
   isolated disks (II C)   share of the disks without any interaction in the cohesive samples' first state (P* = 0.01);
   x0 (III A)              rattler fraction of the cohesionless samples (coordination.backbone, in moduli.csv) in
@@ -25,8 +25,6 @@ and its range over them.
 `paper` is report.paper; `tabs` elastic.tables and `df` the pooled summary rows, as the report has them.
 """
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -145,7 +143,7 @@ def isolated(main: pd.DataFrame, paper) -> list[dict]:
     for kind, label in (("type1", "type 1"), ("type2", "type 2")):
         shares = []
         for _, g in main[(main.kind == kind) & (main.branch == "load")].groupby("sample"):
-            path = Path(g.folder.iloc[0]) / "states" / f"{g.stage.iloc[0]}.npz"
+            path = structure.state_path(g.iloc[0])
             if path.is_file():
                 s = state_file.load(path)
                 shares.append(float((np.bincount(s.ids.ravel(), minlength=len(s.radius)) == 0).mean()))
@@ -185,8 +183,7 @@ def x22_of(g: pd.DataFrame, keep=lambda r: True) -> list[float]:
     """x22 of the states of one sample's rows g that keep(row) takes and that have their state file."""
     out = []
     for _, r in g.iterrows():
-        path = Path(r.folder) / "states" / f"{r.stage}.npz"
-        if keep(r) and path.is_file():
+        if keep(r) and (path := structure.state_path(r)).is_file():
             out.append(contacts.x22(state_file.load(path)))
     return out
 
@@ -209,8 +206,7 @@ def contact_forces(g: pd.DataFrame, stage_of) -> np.ndarray | None:
     """The total normal forces N / F0 of the contacts of the state stage_of(g) picks (a summary row, None: none), or None
     without it or its file."""
     r = stage_of(g)
-    path = None if r is None else Path(r.folder) / "states" / f"{r.stage}.npz"
-    if path is None or not path.is_file():
+    if r is None or not (path := structure.state_path(r)).is_file():
         return None
     s = state_file.load(path)
     return s.fn[s.contact]
@@ -218,16 +214,14 @@ def contact_forces(g: pd.DataFrame, stage_of) -> np.ndarray | None:
 
 def last_unload(p_star: float):
     """A pick: the sample's last unloading row at p_star (the end of its cycle)."""
-    def pick(g):
-        rows = g[(g.branch == "unload") & ((g.p_star / p_star - 1).abs() < 2e-3)]
-        return None if rows.empty else rows.iloc[-1]
-    return pick
+    return lambda g: structure.stage_at(g.iloc[::-1], p_star, branch="unload")
 
 
 def force_shapes(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) -> list[dict]:
-    """Section V C's force distributions with large RR, each beside the main series' samples without RR (Fig. 18's), and section V A 4's
-    largest force left after the cycle: P(N) just beyond F0/5 and -F0/10 (over 0.2 <= N/F0 < 0.3 and -0.2 <= N/F0 < -0.1) at P* = 0.01; P(N) over
-    -F0 <= N < -0.9 F0 (the contacts there over 0.1 F0) at P* = 1; the largest N / F0 at P* = 0.01 after the cycle."""
+    """Section V C's force distributions with large RR, each beside the main series' samples without RR (Fig. 18's),
+    and section V A 4's largest force left after the cycle: P(N) just beyond F0/5 and -F0/10 (over 0.2 <= N/F0 < 0.3
+    and -0.2 <= N/F0 < -0.1) at P* = 0.01; P(N) over -F0 <= N < -0.9 F0 (the contacts there over 0.1 F0) at P* = 1;
+    the largest N / F0 at P* = 0.01 after the cycle."""
     large = df[(df.n == n) & df.main_prep & (df.kind == "type2") & (df.mur_over_a == 0.5)] if len(df) else df
     free = main[(main.kind == "type2") & (main.mur_over_a == 0.0)]
 
@@ -258,8 +252,9 @@ def rows(df: pd.DataFrame, tabs: dict, paper, n: int = PAPER_N) -> list[dict]:
     main = main_rows(df, n)
     mod = elastic.main_series(tabs, df, n) if tabs else pd.DataFrame()
     mod = mod[mod.mechanism.fillna("").astype(str) == ""] if len(mod) else pd.DataFrame(columns=MODULI_COLUMNS)
-    return [*isolated(main, paper), *rattlers(mod, paper), *backbone_range(mod, paper), *contacts_gained(main, paper), *cohesionless_gain(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper),
-            *energy_shares(mod, paper), *chains(main, df, paper, n), *force_shapes(main, df, paper, n)]
+    return [*isolated(main, paper), *rattlers(mod, paper), *backbone_range(mod, paper), *contacts_gained(main, paper),
+            *cohesionless_gain(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper), *energy_shares(mod, paper),
+            *chains(main, df, paper, n), *force_shapes(main, df, paper, n)]
 
 
 def table(statements: list[dict]) -> list[str]:
