@@ -57,6 +57,9 @@ PLUGIN_SRC   := $(wildcard custom-law-cpp/*.hpp custom-law-cpp/*.cpp) custom-law
 SUMMARIES    := $(wildcard results/*/*/summary.csv)
 STATES       := $(wildcard results/*/*/states/*.npz)
 ONE_STEPS    := $(wildcard results/one-step/*/*.csv)
+# what the standing and the work left read besides the summaries: the plans, the pauses, the replacements, the tables
+PROGRESS     := $(wildcard results/*/*/stages.json results/*/*/progress.json results/*/*/superseded.txt results/*/*/failure.json) \
+                $(wildcard yade-scripts/tables/*.table)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
 .PHONY: deps yade which-yade run test study report bench bench-stages bench-quench bench-builds bench-moduli one-step clean-build
@@ -132,7 +135,7 @@ run: $(YADE)
 	@echo "report: $(CURDIR)/results/report/report.md"
 
 report: results/report/report.md
-results/report/report.md: $(SUMMARIES) $(STATES) $(ONE_STEPS) $(ANALYSIS)
+results/report/report.md: $(SUMMARIES) $(STATES) $(ONE_STEPS) $(PROGRESS) $(ANALYSIS)
 	$(PYTHON) analysis/report.py results results/report
 
 clean-build:
