@@ -729,9 +729,8 @@ def glance_geometry(geo: pd.DataFrame) -> list[str]:
 def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: list[dict], geo: pd.DataFrame) -> list[str]:
     """The paper's headline numbers at its N = 1400 beside this work's, from the sections that compare them: Table II
     (Phi at the lowest pressure), Phi_max of the full cycle (section III B), the Eq. 11 fits of Table III and its curve
-    (glance_eq11_curve), Eq. 8's fits
-    to the cohesionless loading branches (section III A), Table IV's contact changes in type 2 samples and section IV's
-    fractal dimension.  ii, fits, eq8, iv and geo: table_ii_rows, table_iii_fits, structure.eq8_fits,
+    (glance_eq11_curve), Eq. 8's fits to the cohesionless loading branches and their curves (section III A, glance_eq8),
+    Table IV's contact changes in type 2 samples and section IV's fractal dimension.  ii, fits, eq8, iv and geo: table_ii_rows, table_iii_fits, structure.eq8_fits,
     structure.table_iv_changes and geometry.measure of df."""
     lines = ["| quantity | paper (N = 1400) | this work (N = 1400) | error bar | samples | deviation | section |",
              "|---|---|---|---|---|---|---|"]
@@ -754,10 +753,10 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: li
                                     None if f is None else getattr(f, key), err.get(key), bar, n, "Table III", digits))
     lines += glance_eq11_curve(df) + glance_eq8(eq8) + glance_table_iv(iv) + glance_geometry(geo)
     return lines + ["", "Deviation: in units of the combined error bars where both have one, else the plain difference. "
-                    "Each section discusses its own numbers; the mean Eq. 11 fits take every sample whose loading branch is complete; Eq. 8's "
-                    "K and beta go together (a larger K with a larger beta draws nearly the same curve), hence its curves at both ends of "
-                    "the loading; Table IV's "
-                    "changes are those of one pressure step, which vary much from sample to sample (its section)."]
+                    "Each section discusses its own numbers; the mean Eq. 11 fits take every sample whose loading branch is complete. "
+                    "Fitted parameters go together (in Eq. 8 a larger K with a larger beta draws nearly the same curve): hence the curves "
+                    "of Eqs. 8 and 11 at a few pressures. Table IV's changes are those of one pressure step, which vary much from sample "
+                    "to sample (its section)."]
 
 
 def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studies: pd.DataFrame, results: Path, ii: list[dict],
