@@ -116,11 +116,12 @@ def z2_parts_of(rows: pd.DataFrame, df: pd.DataFrame) -> pd.DataFrame:
     """The three terms of Eq. 15 (forces.z2_parts: normal, tangential, rolling) of the states of `rows` (main_series
     rows, each at its own K_R) that have their state file, one row each."""
     parts = []
-    for r in rows.itertuples():
-        folder = Path(df[df["sample"] == r.sample].folder.iloc[0])
-        path = folder / "states" / f"{r.stage}.npz"
-        if path.is_file():
-            parts.append(forces.z2_parts(state_file.load(path), law_of(folder)["kt_over_kn"], r.kr_over_kn_a2))
+    for sample, g in rows.groupby("sample"):
+        folder = Path(df[df["sample"] == sample].folder.iloc[0])
+        kt = law_of(folder)["kt_over_kn"]
+        for r in g.itertuples():
+            if (path := folder / "states" / f"{r.stage}.npz").is_file():
+                parts.append(forces.z2_parts(state_file.load(path), kt, r.kr_over_kn_a2))
     return pd.DataFrame(parts, columns=["normal", "tangential", "rolling"])
 
 
