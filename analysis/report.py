@@ -838,6 +838,12 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
     return parts
 
 
+def statements_figure(df: pd.DataFrame, out: Path) -> list[str]:
+    """The force distributions behind the text numbers' rows of section V C (statements.figure_force_shapes)."""
+    name = statements.figure_force_shapes(statements.main_rows(df), df, out) if len(df) else None
+    return [f"![P(N) with large RR]({name})", ""] if name else []
+
+
 def build(results: Path, out: Path) -> Path:
     """Write out/report.md, its appendix and its figures from the runs under results; the path of report.md."""
     with state_file.cached():  # the sections read each state file in turn: read once
@@ -873,6 +879,7 @@ def write(results: Path, out: Path) -> Path:
                   "compares): the main series at N = 1400, and the large-RR sample (mu_R/a = 0.5) where the paper speaks of it. "
                   "Forces N in units of F0, compression positive.", "",
                   *statements.table(statements.rows(pooled, tabs, paper)), "",
+                  *statements_figure(pooled, out),
                   "## Samples and provenance", "", provenance(every), "",
                   "Rows of the parameter tables (yade-scripts/tables/) not started yet:", "", *not_started(results), "",
                   "Stages under way, as of their last pause (Loading.pause_interval; the sample has not finished them yet):", "",

@@ -26,14 +26,19 @@ the sample with large RR (mu_R/a = 0.5) for x22 and its forces: one row per stat
 """
 from __future__ import annotations
 
-import numpy as np
-import pandas as pd
+import matplotlib
 
-import contacts
-import report_elastic as elastic
-import report_structure as structure
-import state as state_file
-from samples import PAPER_N
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+import contacts  # noqa: E402
+import plotting  # noqa: E402
+import report_elastic as elastic  # noqa: E402
+import report_structure as structure  # noqa: E402
+import state as state_file  # noqa: E402
+from samples import PAPER_N  # noqa: E402
 
 
 def spread(values, digits: int = 3) -> str:
@@ -239,6 +244,36 @@ def force_shapes(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) 
             statement("the same, without RR", "V C", "much larger (Fig. 18)", values(free, one, edge), digits=4),
             statement("the largest N / F0 after the cycle (P* = 0.01, unloading), type 2 without RR", "V A 4", f"{lo:g} or {hi:g}",
                       values(free, last_unload(0.01), lambda f: float(f.max())), digits=2)]
+
+
+def figure_force_shapes(main: pd.DataFrame, df: pd.DataFrame, out, n: int = PAPER_N) -> str | None:
+    """P(N) of the contacts with large RR (mu_R/a = 0.5) against the main series' (mu_R/a = 0 and 0.005, pooled over
+    their samples) at P* = 0.01 and 1, the bounds of section V C's statements marked (N = F0/5, -F0/10; P(N) = 1e-3
+    and 1e-2): force_shapes as a figure."""
+    large = df[(df.n == n) & df.main_prep & (df.kind == "type2") & (df.mur_over_a == 0.5)] if len(df) else df
+    cases = [("mu_R/a = 0.5", large), *((f"mu_R/a = {m:g}", main[(main.kind == "type2") & (main.mur_over_a == m)]) for m in (0.0, 0.005))]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
+    drawn = False
+    for ax, p_star, level in zip(axes, (0.01, 1.0), (1e-3, 1e-2)):
+        for label, t in cases:
+            forces_ = [f for _, g in t.groupby("sample") if (f := contact_forces(g, at_pressure(p_star))) is not None and len(f)]
+            if not forces_:
+                continue
+            f = np.concatenate(forces_)
+            h, edges = np.histogram(f, bins=np.arange(-1.0, max(1.0, f.max()) + 0.05, 0.05), density=True)
+            ax.semilogy(0.5 * (edges[1:] + edges[:-1]), np.where(h > 0, h, np.nan), "o-", ms=3, label=f"{label} ({len(forces_)} sample{'s' if len(forces_) > 1 else ''})")
+            drawn = True
+        for x in (0.2, -0.1):
+            ax.axvline(x, color="0.6", lw=0.8, ls=":")
+        ax.axhline(level, color="0.6", lw=0.8, ls="--")
+        ax.set_title(f"type 2, P* = {p_star:g} (dotted: N = F0/5, -F0/10; dashed: P(N) = {level:g})", fontsize=8)
+        ax.set_xlabel("N / F0 (contacts)")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("P(N)")
+    if not drawn:
+        plt.close(fig)
+        return None
+    return plotting.save(fig, out / "force_pdf_large_rr.png")
 
 
 #: the moduli columns the statements read, for an empty moduli table

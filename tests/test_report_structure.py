@@ -569,3 +569,15 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     assert got["the largest N / F0 after the cycle (P* = 0.01, unloading), type 2 without RR"]["ours"] == "missing"
     assert got["z gained over the cohesionless loading, its first state to its last (%)"]["ours"] == "16.0 (one sample)"  # 2.5 -> 2.9
     assert got["Phi gained there"]["ours"] == "0.0040 (one sample)"
+
+
+def test_the_large_rr_force_figure_needs_a_state_and_draws_one(tmp_path):
+    """No state at P* = 0.01 or 1: no figure; a large-RR sample with one: the figure's file."""
+    write_sample(tmp_path / "series" / "large", ContactLaw(mur_over_a=0.5), Preparation(kind="type2", n=1400),
+                 [summary_row("00-load-p0.01", 0.01, 0.45)], {})
+    df = load_samples(tmp_path)
+    assert report_statements.figure_force_shapes(report_statements.main_rows(df), df, tmp_path) is None
+    m = len(lattice_state(n_side=4).ids)
+    save(lattice_state(n_side=4, fn=np.linspace(-0.5, 0.5, m)), tmp_path / "series" / "large" / "states" / "00-load-p0.01.npz")
+    name = report_statements.figure_force_shapes(report_statements.main_rows(df), df, tmp_path)
+    assert name == "force_pdf_large_rr.png" and (tmp_path / name).is_file()
