@@ -56,6 +56,11 @@ def main_rows(df: pd.DataFrame, n: int = PAPER_N) -> pd.DataFrame:
     return df[(df.n == n) & df.main_prep & df.mur_over_a.isin([0.0, 0.005])] if len(df) else df
 
 
+def large_rr_rows(df: pd.DataFrame, n: int = PAPER_N) -> pd.DataFrame:
+    """The summary rows of the type 2 samples with large RR (mu_R/a = 0.5) at N = n, main preparation."""
+    return df[(df.n == n) & df.main_prep & (df.kind == "type2") & (df.mur_over_a == 0.5)] if len(df) else df
+
+
 def per_sample(t: pd.DataFrame, column: str, pick) -> list[float]:
     """column at the row pick(rows of one sample) returns (None: the sample has no such state), one value per sample."""
     out = []
@@ -198,7 +203,8 @@ def chains(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) -> lis
     largest and the smallest over each one's loading states with Phi from 0.4 to 0.5)."""
     small = main[(main.kind == "type2") & (main.mur_over_a == 0.005) & (main.branch == "load")]
     means = [float(np.mean(v)) for _, g in small.groupby("sample") if (v := x22_of(g))]
-    large = df[(df.n == n) & df.main_prep & (df.kind == "type2") & (df.mur_over_a == 0.5) & (df.branch == "load")] if len(df) else df
+    large = large_rr_rows(df, n)
+    large = large[large.branch == "load"] if len(large) else large
     loose = [v for _, g in large.groupby("sample") if (v := x22_of(g, lambda r: 0.4 <= r.phi <= 0.5))]
     lo, hi = paper("x22", "main series min")[0], paper("x22", "main series max")[0]
     return [statement("x22, type 2 with mu_R/a = 0.005, the mean over each sample's loading", "V C", f"{lo:g} to {hi:g}", means),
@@ -227,7 +233,7 @@ def force_shapes(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) 
     and section V A 4's largest force left after the cycle: P(N) just beyond F0/5 and -F0/10 (over 0.2 <= N/F0 < 0.3
     and -0.2 <= N/F0 < -0.1) at P* = 0.01; P(N) over -F0 <= N < -0.9 F0 (the contacts there over 0.1 F0) at P* = 1;
     the largest N / F0 at P* = 0.01 after the cycle."""
-    large = df[(df.n == n) & df.main_prep & (df.kind == "type2") & (df.mur_over_a == 0.5)] if len(df) else df
+    large = large_rr_rows(df, n)
     free = main[(main.kind == "type2") & (main.mur_over_a == 0.0)]
 
     def values(t, pick, measure):
@@ -250,7 +256,7 @@ def figure_force_shapes(main: pd.DataFrame, df: pd.DataFrame, out, n: int = PAPE
     """P(N) of the contacts with large RR (mu_R/a = 0.5) against the main series' (mu_R/a = 0 and 0.005, pooled over
     their samples) at P* = 0.01 and 1, the bounds of section V C's statements marked (N = F0/5, -F0/10; P(N) = 1e-3
     and 1e-2): force_shapes as a figure."""
-    large = df[(df.n == n) & df.main_prep & (df.kind == "type2") & (df.mur_over_a == 0.5)] if len(df) else df
+    large = large_rr_rows(df, n)
     cases = [("mu_R/a = 0.5", large), *((f"mu_R/a = {m:g}", main[(main.kind == "type2") & (main.mur_over_a == m)]) for m in (0.0, 0.005))]
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharey=True)
     drawn = False
