@@ -730,8 +730,8 @@ def glance(ii: list[dict], df: pd.DataFrame, fits: dict, eq8: list[dict], iv: li
     """The paper's headline numbers at its N = 1400 beside this work's, from the sections that compare them: Table II
     (Phi at the lowest pressure), Phi_max of the full cycle (section III B), the Eq. 11 fits of Table III and its curve
     (glance_eq11_curve), Eq. 8's fits to the cohesionless loading branches and their curves (section III A, glance_eq8),
-    Table IV's contact changes in type 2 samples and section IV's fractal dimension.  ii, fits, eq8, iv and geo: table_ii_rows, table_iii_fits, structure.eq8_fits,
-    structure.table_iv_changes and geometry.measure of df."""
+    Table IV's contact changes in type 2 samples and section IV's fractal dimension.  ii, fits, eq8, iv and geo:
+    table_ii_rows, table_iii_fits, structure.eq8_fits, structure.table_iv_changes and geometry.measure of df."""
     lines = ["| quantity | paper (N = 1400) | this work (N = 1400) | error bar | samples | deviation | section |",
              "|---|---|---|---|---|---|---|"]
     for r in (r for r in ii if r["n_disks"] == PAPER_N):

@@ -38,6 +38,7 @@ import plotting  # noqa: E402
 import report_elastic as elastic  # noqa: E402
 import report_structure as structure  # noqa: E402
 import state as state_file  # noqa: E402
+from report_numerics import mean_pm  # noqa: E402
 from samples import PAPER_N  # noqa: E402
 
 
@@ -48,7 +49,7 @@ def spread(values, digits: int = 3) -> str:
         return "missing"
     if len(v) == 1:
         return f"{v[0]:.{digits}f} (one sample)"
-    return f"{v.mean():.{digits}f} +- {v.std(ddof=1):.{digits}f} (from {v.min():.{digits}f} to {v.max():.{digits}f})"
+    return f"{mean_pm(pd.Series(v), f'.{digits}f', f'.{digits}f')} (from {v.min():.{digits}f} to {v.max():.{digits}f})"
 
 
 def main_rows(df: pd.DataFrame, n: int = PAPER_N) -> pd.DataFrame:
