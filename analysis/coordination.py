@@ -12,6 +12,8 @@ force-carrying interactions (|N| > eps F1), removed recursively; x0 is their
 fraction, and the backbone coordination z* = (2 M_bb) / (N - N_rattlers), M_bb
 the force-carrying interactions between non-rattlers, equal to z/(1 - x0) when
 z counts force-carrying interactions only (the definition used here).
+Isolated disks (section II C: "absent in cohesive systems"): disks with no
+interaction at all, neither contact nor distant attraction (gap below D0).
 """
 from __future__ import annotations
 
@@ -43,6 +45,23 @@ def rattlers(ids: np.ndarray, carrying: np.ndarray, n: int) -> np.ndarray:
         if not new.any():
             return rattler
         rattler |= new
+
+
+def isolated(state) -> dict:
+    """The disks with no interaction at all (section II C), and for each: its diameter, the smallest gap between its
+    perimeter and another disk's (the nearest periodic image; the same length unit as the state's positions) and its
+    speed. An isolated disk with a gap above D0 feels no force; at its speed it stays isolated for gap / speed."""
+    n = len(state.radius)
+    ids = np.flatnonzero(np.bincount(state.ids.ravel(), minlength=n) == 0)
+    pos, radius, cell = np.asarray(state.pos, float), np.asarray(state.radius, float), np.asarray(state.cell, float)
+    gaps = np.empty(len(ids))
+    for k, i in enumerate(ids):
+        d = pos - pos[i]
+        d -= cell * np.round(d / cell)
+        gap = np.hypot(d[:, 0], d[:, 1]) - radius - radius[i]
+        gap[i] = np.inf
+        gaps[k] = gap.min() if n > 1 else np.inf
+    return dict(ids=ids, diameter=2 * radius[ids], gap=gaps, speed=np.hypot(*np.asarray(state.vel, float)[ids].T))
 
 
 def backbone(state, f1: float, eps: float = 1e-5) -> dict:

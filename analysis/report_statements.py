@@ -4,6 +4,8 @@ the sample with large RR (mu_R/a = 0.5) for x22 and its forces: one row per stat
 +- spread over the samples and its range over them.
 
   isolated disks (II C)   share of the disks without any interaction in the cohesive samples' first state (P* = 0.01);
+                          where there are some, their gaps over D0, diameters, the time to close the gaps at their
+                          speeds, and the pressure by which the compression has caught them all;
   x0 (III A)              rattler fraction of the cohesionless samples (coordination.backbone, in moduli.csv) in
                           their first state (P / K_N = 1e-5) and at P / K_N = 1e-3;
   z* range (III A)        the backbone coordination's largest over its smallest over each cohesionless cycle;
@@ -34,9 +36,11 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
 import contacts  # noqa: E402
+import coordination  # noqa: E402
 import plotting  # noqa: E402
 import report_elastic as elastic  # noqa: E402
 import report_structure as structure  # noqa: E402
+import samples  # noqa: E402
 import state as state_file  # noqa: E402
 from report_numerics import mean_pm  # noqa: E402
 from samples import PAPER_N  # noqa: E402
@@ -149,17 +153,36 @@ def distant_pairs(main: pd.DataFrame, paper) -> list[dict]:
 
 def isolated(main: pd.DataFrame, paper) -> list[dict]:
     """The share of disks with no interaction at all in each cohesive sample's first state, type 1 and type 2 apart
-    (section II C: none, "because of the initial aggregation process")."""
+    (section II C: none, "because of the initial aggregation process"); where there are some, what keeps them free:
+    coordination.isolated's gaps (over D0, the range of the attraction) and diameters, the time their speeds need to
+    close those gaps, and the pressure of the first loading state without any (nan: none in the files)."""
     rows = []
     for kind, label in (("type1", "type 1"), ("type2", "type 2")):
-        shares = []
+        shares, lone = [], []
         for _, g in main[(main.kind == kind) & (main.branch == "load")].groupby("sample"):
+            g = g.sort_values("pressure")
             path = structure.state_path(g.iloc[0])
-            if path.is_file():
-                s = state_file.load(path)
-                shares.append(float((np.bincount(s.ids.ravel(), minlength=len(s.radius)) == 0).mean()))
+            if not path.is_file():
+                continue
+            first = state_file.load(path)
+            free = coordination.isolated(first)
+            shares.append(len(free["ids"]) / float(len(first.radius)))
+            if len(free["ids"]):
+                caught = [r.p_star for _, r in g.iterrows() if structure.state_path(r).is_file()
+                          and not len(coordination.isolated(state_file.load(structure.state_path(r)))["ids"])]
+                d0 = samples.law_of(g.iloc[0].folder)["d0_over_a"]
+                lone.append(dict(gap=free["gap"].min() / d0, diameter=free["diameter"].max(),
+                                 time=(free["gap"] / np.maximum(free["speed"], 1e-300)).min(), caught=caught[0] if caught else np.nan))
         rows.append(statement(f"disks with no interaction, first state (P* = 0.01), {label}", "II C",
                               f"{paper('isolated_disks', 'cohesive')[0]:g} (none)", shares, digits=4))
+        if lone:
+            rows += [statement(f"those disks' gap to their nearest neighbour / D0, the smallest ({label})", "II C", "-",
+                               [x["gap"] for x in lone], digits=1),
+                     statement(f"their diameter / a, the largest ({label}; the disks' range: 0.5 to 1)", "II C", "-",
+                               [x["diameter"] for x in lone], digits=2),
+                     statement(f"the time their speed needs to close that gap (T0), the shortest ({label})", "II C", "-",
+                               [x["time"] for x in lone], digits=0),
+                     statement(f"P* of the first loading state without any ({label})", "II C", "-", [x["caught"] for x in lone], digits=3)]
     return rows
 
 

@@ -516,7 +516,8 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     distant attractions 1 % and 3 % of the interactions at most on the loading, 4 % on the unloading), whose states
     are square lattices with only the horizontal bonds as contacts: every disk has two contacts, x22 = 1; a large-RR
     sample whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0), with known normal forces; a type 1
-    sample without distant pairs whose disk 0 has no interaction; a cohesionless sample whose z goes from 2.5 to 2.9
+    sample without distant pairs whose disk 0 has no interaction (a smaller disk, 200 D0 from its neighbours, caught by
+    the next state); a cohesionless sample whose z goes from 2.5 to 2.9
     as Phi gains 0.004; a sample at N = 400 that stays out."""
     def rows(gain, distant):
         lo, hi, un = summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.78), summary_row("26-unload-p10", 10.0, 0.78, "unload")
@@ -536,8 +537,11 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     keep = ~(full.ids == 0).any(axis=1)  # disk 0 loses its four interactions: 1 disk in 16 with none
     per_pair = ("ids", "branch", "normal", "contact", "fn_elastic", "fn_adhesive", "fn_viscous", "ft", "ft_viscous", "rolling_moment")
     lone = State({k: (v[keep] if k in per_pair else v) for k, v in full.arrays.items()}, {})
-    write_sample(tmp_path / "series" / "t1", ContactLaw(), Preparation(kind="type1", n=1400), [summary_row("00-load-p0.01", 0.01, 0.7)],
-                 {"00-load-p0.01": lone})
+    # disk 0 shrunk to a diameter of 0.6 a, moving at 5e-6 a / T0: a gap of 0.2 a to its four neighbours, 200 D0, closed
+    # in 40000 T0; the next state (the full lattice) has no isolated disk
+    lone = State(dict(lone.arrays, radius=np.where(np.arange(16) == 0, 0.3, 0.5), vel=np.where(np.arange(16)[:, None] == 0, [3e-6, 4e-6], 0.0)), {})
+    write_sample(tmp_path / "series" / "t1", ContactLaw(), Preparation(kind="type1", n=1400),
+                 [summary_row("00-load-p0.01", 0.01, 0.7), summary_row("01-load-p0.01334", 0.01334, 0.7)], {"00-load-p0.01": lone, "01-load-p0.01334": full})
     free = [dict(summary_row(f"0{k}-load-p{p:g}", p, phi, f0=0.0), z=z) for k, (p, phi, z) in enumerate(((1.0, 0.8, 2.5), (10.0, 0.802, 2.7), (133.4, 0.804, 2.9)))]
     write_sample(tmp_path / "series" / "free", ContactLaw(cohesive=False), Preparation(kind="cohesionless", n=1400), free, {})
     df = load_samples(tmp_path)
@@ -558,6 +562,11 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     assert got["distant attractions in the first state (P* = 0.01), per 5600 disks, types 1 and 2"]["ours"] == "149.3 +- 171.1 (from 0.0 to 336.0)"
     assert got["disks with no interaction, first state (P* = 0.01), type 1"]["ours"] == "0.0625 (one sample)"
     assert got["disks with no interaction, first state (P* = 0.01), type 2"]["ours"] == "0.0000 +- 0.0000 (from 0.0000 to 0.0000)"
+    assert got["those disks' gap to their nearest neighbour / D0, the smallest (type 1)"]["ours"] == "200.0 (one sample)"
+    assert got["their diameter / a, the largest (type 1; the disks' range: 0.5 to 1)"]["ours"] == "0.60 (one sample)"
+    assert got["the time their speed needs to close that gap (T0), the shortest (type 1)"]["ours"] == "40000 (one sample)"
+    assert got["P* of the first loading state without any (type 1)"]["ours"] == "0.013 (one sample)"
+    assert not any(k.startswith("those disks' gap") and "type 2" in k for k in got)
     assert got["B / B^R at P* = 0.1, type 2 with RR"]["ours"] == "2.50 +- 0.71 (from 2.00 to 3.00)"
     assert got["contacts holding 95 % of the energy, type 2 with RR, P* = 0.01 (Fig. 24's loose state)"]["samples"] == 2
     assert got["x22, type 2 with mu_R/a = 0.005, the mean over each sample's loading"]["ours"] == "1.000 +- 0.000 (from 1.000 to 1.000)"
