@@ -79,7 +79,8 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
     done, the steps of its stage under way included: a reference run on an older build or a busier machine counts at
     the sample's pace; 1 if none).  With the
     references' time step this is their stage's steps times (N / N_ref)^STEPS_EXPONENT and wall time times
-    (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts whole.  A sample another replaces
+    (N / N_ref)^(1 + STEPS_EXPONENT).  A stage under way counts each reference's estimate less the steps it has
+    made (none left when it has made more: such a stage has outrun its references).  A sample another replaces
     (samples.superseded) is listed apart, with no work left counted; so are the rows not started with no twin."""
     groups = dict(tuple(df.groupby("folder"))) if len(df) else {}
     planned = {str(p.parent): planned_stages(p.parent) for p in sorted(Path(results).glob("*/*/stages.json"))}  # each read once
@@ -120,6 +121,8 @@ def work_left(df: pd.DataFrame, results: Path, tables: Path = TABLES) -> list[st
             # each reference stage's simulated time scaled to N, in the sample's steps, at the reference's cost of a
             # disk-step over the sample's speed
             est = [((r_t / dt) if dt else r_steps) * (n / r_n) ** STEPS_EXPONENT for _, r_steps, _, r_n, r_t in like]
+            if under_way and name == under_way["stage"]:  # what it has made is not left (nothing, if it made more)
+                est = [max(k - under_way["steps"], 0.0) for k in est]
             steps += np.mean(est)
             wall += np.mean([k * n * r_wall / (r_steps * r_n) for k, (_, r_steps, r_wall, r_n, _) in zip(est, like)]) / speed
         return steps, wall, unknown, used, speed, shared

@@ -85,9 +85,10 @@ def test_a_stage_the_samples_of_its_own_rr_lack_is_estimated_from_the_samples_of
 
 
 def test_the_steps_of_a_stage_under_way_give_the_samples_speed(tmp_path):
-    """A sample with no stage done, paused in its first stage at half the reference's speed (progress.json): its
-    speed is 0.5, measured on that stage, and its two stages left cost twice the reference's wall time; the time
-    step is the pause's (the reference's here, so the steps are the reference's)."""
+    """A sample with no stage done, paused a fifth into its first stage at half the reference's speed (progress.json):
+    its speed is 0.5, measured on that stage, and its two stages left cost the reference's steps less those made, at
+    twice the reference's wall time a step; the time step is the pause's (the reference's here). Paused after more
+    steps than the reference's first stage took, that stage has none left."""
     names, cost = ["00-load-p0.01", "01-load-p0.01334"], {"00-load-p0.01": (1e6, 1000.0), "01-load-p0.01334": (2e6, 2000.0)}
     for name, done in (("ref", names), ("paused", [])):
         rows = [dict(summary_row(st, float(st.split("-p")[1]), 0.5), steps=cost[st][0], wall_time_s=cost[st][1], sim_time=cost[st][0] * 1e-4)
@@ -102,7 +103,11 @@ def test_the_steps_of_a_stage_under_way_give_the_samples_speed(tmp_path):
     (tmp_path / "tables").mkdir()
     lines = work.work_left(load_samples(tmp_path), tmp_path, tmp_path / "tables")
     row = next(l for l in lines if l.startswith("| series | paused |")).split(" | ")
-    assert row[4:8] == ["ref", "0.50 (1)", "3.0", f"{2 * 3000 / 3600:.1f}"]
+    assert row[4:8] == ["ref", "0.50 (1)", "2.8", f"{2 * 2800 / 3600:.1f}"]
+    progress.update(steps=1.5e6, sim_time=1.5e6 * 1e-4, wall_time_s=3000.0)
+    (tmp_path / "series" / "paused" / "progress.json").write_text(json.dumps(progress))
+    row = next(l for l in work.work_left(load_samples(tmp_path), tmp_path, tmp_path / "tables") if l.startswith("| series | paused |")).split(" | ")
+    assert row[4:8] == ["ref", "0.50 (1)", "2.0", f"{2 * 2000 / 3600:.1f}"]
     (tmp_path / "series" / "paused" / "progress.json").unlink()  # without it: the reference's speed
     lines = work.work_left(load_samples(tmp_path), tmp_path, tmp_path / "tables")
     row = next(l for l in lines if l.startswith("| series | paused |")).split(" | ")
