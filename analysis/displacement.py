@@ -12,11 +12,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 
 from contacts import contact_pairs  # noqa: E402
-from network import segments  # noqa: E402
+from network import disks, segments  # noqa: E402
 
 
 def fields(a, b) -> dict:
@@ -37,7 +36,7 @@ def draw(a, b, path, title: str, scale: float = 1.0) -> None:
     that b loses filled in grey (as Fig. 27)."""
     d = fields(a, b)
     fig, ax = plt.subplots(figsize=(7.5, 7.5 * a.cell[1] / a.cell[0]))
-    ax.add_collection(PatchCollection([Circle(p, r) for p, r in zip(a.pos, a.radius)], facecolor="none", edgecolor="0.6", lw=0.3))
+    ax.add_collection(disks(ax, a, "none", "0.6", linewidth=0.3))
     kept = contact_pairs(b)
     lost = np.array([bool(c) and (min(i, j), max(i, j)) not in kept for (i, j), c in zip(a.ids.tolist(), a.contact)])
     segs, _ = segments(a)  # both periodic images of each pair

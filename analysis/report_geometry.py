@@ -11,10 +11,8 @@ from matplotlib.lines import Line2D  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+import geometry_table  # noqa: E402
 import plotting  # noqa: E402
-import pores  # noqa: E402
-import scattering  # noqa: E402
-import state as state_file  # noqa: E402
 from samples import PAPER_N  # noqa: E402
 
 #: the pressures of Fig. 15 (and P* = 0)
@@ -22,18 +20,19 @@ FIG15_PRESSURES = (0.0, 0.01, 0.1778, 1.0)
 
 
 def measure(df: pd.DataFrame) -> pd.DataFrame:
-    """d_F, xi (Fisher-Burford fit), xi' for every cohesive state (load branch and P = 0)."""
+    """d_F, xi (Fisher-Burford fit), xi' for every cohesive state (load branch and P = 0), from each sample's cache
+    (geometry_table)."""
     rows = []
-    for _, r in df[(df.kind != "cohesionless") & df.branch.isin(["load", "prep"]) & (df.stage != "prep-aggregated")].iterrows():
-        path = Path(r.folder) / "states" / f"{r.stage}.npz"
-        if not path.is_file():
-            continue
-        s = state_file.load(path)
-        sc = scattering.of_state(s)
-        po = pores.of_state(s)
-        rows.append(dict(study=r.study, sample=r["sample"], n=int(r.n), kind=r.kind, rr=r.rr, mur_over_a=r.mur_over_a, main_prep=r.main_prep, stage=r.stage, p_star=r.p_star, phi=r.phi, d_f_slope=sc.get("d_f_slope", np.nan), d_f_fit=sc.get("d_f", np.nan),
-                         xi=sc.get("xi", np.nan), xi_err=sc.get("xi_err", np.nan), note=sc.get("error", ""), xi_prime=po["xi_prime"],
-                         pores=po["pores"], spanning=po["spanning"], k=sc["k"], i=sc["i"]))
+    pick = df[(df.kind != "cohesionless") & df.branch.isin(["load", "prep"]) & (df.stage != "prep-aggregated")]
+    for folder, g in pick.groupby("folder", sort=False):
+        entries = geometry_table.update(folder, list(g.stage))
+        for _, r in g.iterrows():
+            if (e := entries.get(r.stage)) is None:
+                continue
+            rows.append(dict(study=r.study, sample=r["sample"], n=int(r.n), kind=r.kind, rr=r.rr, mur_over_a=r.mur_over_a, main_prep=r.main_prep,
+                             stage=r.stage, p_star=r.p_star, phi=r.phi, **{k: e[k] for k in ("d_f_slope", "d_f_fit", "xi", "xi_err", "note",
+                                                                                             "xi_prime", "pores", "spanning")},
+                             k=np.asarray(e["k"]), i=np.asarray(e["i"])))
     return pd.DataFrame(rows)
 
 

@@ -1,6 +1,7 @@
 """Geometry of packings (section IV): I(k), d_F and xi; pores and xi'.  Validated on random Sierpinski-type
 fractals of exact dimension, an off-lattice aggregate of disks of prescribed mass dimension, a homogeneous
 hard-disk fluid, and hand-built pores."""
+import json
 import sys
 
 import numpy as np
@@ -119,3 +120,39 @@ def test_pores_are_closed_at_contacts_and_narrow_gaps_and_their_radii_of_gyratio
     assert count == 2 and area[corner] == 9 * 0.125
     assert rg[corner] == pytest.approx(np.sqrt(8 / 12 * (0.5 ** 2 + 0.25 ** 2)))
     assert np.isnan(rg[1 - corner])
+
+
+def test_the_geometry_cache_holds_each_states_measures_and_recomputes_them_when_the_file_changes(tmp_path, monkeypatch):
+    """A sample folder with two state files (hard-disk fluids of 300 disks) and a stage without one: the cache's
+    entries are scattering.of_state's and pores.of_state's of each file; a second update reads them without measuring;
+    a rewritten state file is measured again, and a stage no longer asked for leaves the cache."""
+    import geometry_table
+    from synthetic import save
+
+    (tmp_path / "states").mkdir()
+    fluids = {}
+    for seed, stage in ((1, "00-load-p0.01"), (2, "01-load-p0.01334")):
+        f = fluid.hard_disk_fluid(300, 0.36, np.random.default_rng(seed))
+        fluids[stage] = State(dict(pos=np.asarray(f.positions, float), radius=np.asarray(f.radii, float), cell=np.asarray(f.box, float),
+                                   ids=np.zeros((0, 2), int), contact=np.zeros(0, bool)), {})
+        save(fluids[stage], tmp_path / "states" / f"{stage}.npz")
+    stages = ["00-load-p0.01", "01-load-p0.01334", "02-load-p0.01778"]
+    got = geometry_table.update(tmp_path, stages)
+    assert sorted(got) == stages[:2]
+    for stage, s in fluids.items():
+        sc, po = scattering.of_state(s), pores.of_state(s)
+        assert np.allclose(got[stage]["i"], sc["i"]) and np.allclose(got[stage]["k"], sc["k"])
+        assert got[stage]["xi_prime"] == pytest.approx(po["xi_prime"]) and got[stage]["pores"] == po["pores"]
+        assert got[stage]["note"] == sc.get("error", "")
+
+    def unmeasured(s):
+        raise AssertionError("measured again")
+    monkeypatch.setattr(geometry_table, "measure", unmeasured)
+    assert json.dumps(geometry_table.update(tmp_path, stages)) == json.dumps(got)  # from the cache (nan != nan: as text)
+    save(fluids["00-load-p0.01"], tmp_path / "states" / "01-load-p0.01334.npz")  # another state in that file
+    with pytest.raises(AssertionError, match="measured again"):
+        geometry_table.update(tmp_path, stages)
+    monkeypatch.undo()
+    again = geometry_table.update(tmp_path, stages[1:])
+    assert list(again) == ["01-load-p0.01334"] and np.allclose(again["01-load-p0.01334"]["i"], got["00-load-p0.01"]["i"])
+    assert list(json.loads((tmp_path / geometry_table.CACHE).read_text())) == ["01-load-p0.01334"]
