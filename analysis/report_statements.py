@@ -46,14 +46,16 @@ from report_numerics import mean_pm  # noqa: E402
 from samples import PAPER_N  # noqa: E402
 
 
-def spread(values, digits: int = 3) -> str:
-    """Mean +- spread (from min to max) of the per-sample values; "missing" without any."""
+def spread(values, digits: int = 3, fmt: str | None = None) -> str:
+    """Mean +- spread (from min to max) of the per-sample values, with `digits` decimals (or the format spec fmt,
+    such as ".1e"); "missing" without any."""
     v = np.asarray([x for x in values if np.isfinite(x)], dtype=float)
+    f = fmt or f".{digits}f"
     if not len(v):
         return "missing"
     if len(v) == 1:
-        return f"{v[0]:.{digits}f} (one sample)"
-    return f"{mean_pm(pd.Series(v), f'.{digits}f', f'.{digits}f')} (from {v.min():.{digits}f} to {v.max():.{digits}f})"
+        return f"{v[0]:{f}} (one sample)"
+    return f"{mean_pm(pd.Series(v), f, f)} (from {v.min():{f}} to {v.max():{f}})"
 
 
 def main_rows(df: pd.DataFrame, n: int = PAPER_N) -> pd.DataFrame:
@@ -81,9 +83,9 @@ def at_pressure(p: float, key: str = "p_star"):
     return lambda g: structure.stage_at(g, p, key=key)
 
 
-def statement(text: str, section: str, paper: str, values: list[float], digits: int = 3) -> dict:
+def statement(text: str, section: str, paper: str, values: list[float], digits: int = 3, fmt: str | None = None) -> dict:
     """One row of the table: this work's per-sample values, as spread shows them."""
-    return dict(statement=text, section=section, paper=paper, ours=spread(values, digits), samples=len(values))
+    return dict(statement=text, section=section, paper=paper, ours=spread(values, digits, fmt), samples=len(values))
 
 
 def rattlers(mod: pd.DataFrame, paper) -> list[dict]:
@@ -181,7 +183,7 @@ def isolated(main: pd.DataFrame, paper) -> list[dict]:
                      statement(f"their diameter / a, the largest ({label}; the disks' range: 0.5 to 1)", "II C", "-",
                                [x["diameter"] for x in lone], digits=2),
                      statement(f"the time their speed needs to close that gap (T0), the shortest ({label})", "II C", "-",
-                               [x["time"] for x in lone], digits=0),
+                               [x["time"] for x in lone], fmt=".1e"),
                      statement(f"P* of the first loading state without any ({label})", "II C", "-", [x["caught"] for x in lone], digits=3)]
     return rows
 

@@ -564,7 +564,7 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     assert got["disks with no interaction, first state (P* = 0.01), type 2"]["ours"] == "0.0000 +- 0.0000 (from 0.0000 to 0.0000)"
     assert got["those disks' gap to their nearest neighbour / D0, the smallest (type 1)"]["ours"] == "200.0 (one sample)"
     assert got["their diameter / a, the largest (type 1; the disks' range: 0.5 to 1)"]["ours"] == "0.60 (one sample)"
-    assert got["the time their speed needs to close that gap (T0), the shortest (type 1)"]["ours"] == "40000 (one sample)"
+    assert got["the time their speed needs to close that gap (T0), the shortest (type 1)"]["ours"] == "4.0e+04 (one sample)"
     assert got["P* of the first loading state without any (type 1)"]["ours"] == "0.013 (one sample)"
     assert not any(k.startswith("those disks' gap") and "type 2" in k for k in got)
     assert got["B / B^R at P* = 0.1, type 2 with RR"]["ours"] == "2.50 +- 0.71 (from 2.00 to 3.00)"
