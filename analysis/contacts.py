@@ -53,3 +53,44 @@ def x22(state) -> float:
         return float("nan")
     count = np.bincount(ids.ravel(), minlength=len(state.radius))
     return float(((count[ids[:, 0]] == 2) & (count[ids[:, 1]] == 2)).mean())
+
+
+def bridges(ids: np.ndarray, n: int) -> np.ndarray:
+    """Whether each edge (ids, (M, 2) disk pairs among n disks) is a bridge of the graph: on no loop, so that cutting
+    it splits its component (Tarjan's low-link, iterative). An edge that is no bridge lies on a loop, the
+    independent loops being M - n + components (section V C: loops and strands with large RR). Periodic images are
+    not told apart: a strand that closes on itself across the cell is a loop."""
+    ids = np.asarray(ids, dtype=np.int64).reshape(-1, 2)
+    m = len(ids)
+    adjacency = [[] for _ in range(n)]
+    for k, (i, j) in enumerate(ids.tolist()):
+        adjacency[i].append((j, k))
+        adjacency[j].append((i, k))
+    order, low = np.full(n, -1), np.zeros(n, dtype=np.int64)
+    bridge = np.zeros(m, dtype=bool)
+    counter = 0
+    for root in range(n):
+        if order[root] >= 0:
+            continue
+        order[root] = low[root] = counter
+        counter += 1
+        stack = [(root, -1, iter(adjacency[root]))]  # (disk, the edge it was reached by, its edges left)
+        while stack:
+            v, via, edges = stack[-1]
+            for w, k in edges:
+                if k == via:
+                    continue
+                if order[w] < 0:
+                    order[w] = low[w] = counter
+                    counter += 1
+                    stack.append((w, k, iter(adjacency[w])))
+                    break
+                low[v] = min(low[v], order[w])
+            else:
+                stack.pop()
+                if stack:
+                    parent = stack[-1][0]
+                    low[parent] = min(low[parent], low[v])
+                    if low[v] > order[parent]:
+                        bridge[via] = True
+    return bridge

@@ -22,7 +22,9 @@ the sample with large RR (mu_R/a = 0.5) for x22 and its forces: one row per stat
                           P(N) from -F0 to -0.9 F0 at P* = 1; without RR, the largest N after the cycle;
   x22 (V C)               contacts joining two disks of two contacts each (contacts.x22): every state of the
                           mu_R/a = 0.005 type 2 samples' loading, and the largest and smallest over the mu_R/a = 0.5
-                          samples' loading states with Phi from 0.4 to 0.5.
+                          samples' loading states with Phi from 0.4 to 0.5;
+  loops (V C)             with mu_R/a = 0.5, at P = 0 and P* = 0.01: the contact graph's independent loops per disk,
+                          its contacts on loops (contacts.bridges), and the share of the forces beyond F0/5 on them.
 
 `paper` is report.paper; `tabs` elastic.tables and `df` the pooled summary rows, as the report has them.
 """
@@ -34,6 +36,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
+from scipy.sparse import coo_matrix  # noqa: E402
+from scipy.sparse.csgraph import connected_components  # noqa: E402
 
 import contacts  # noqa: E402
 import coordination  # noqa: E402
@@ -249,6 +253,35 @@ def contact_forces(g: pd.DataFrame, stage_of) -> np.ndarray | None:
     return s.fn[s.contact]
 
 
+def loop_shares(g: pd.DataFrame, stage_of, tail: float = 0.2) -> tuple[float, float, float] | None:
+    """In the state stage_of(g) picks, the independent loops of the contact graph per disk (contacts - disks +
+    connected parts, over disks), the share of the contacts on loops (contacts.bridges: no bridge), and the share of
+    those with |N| > tail F0 on loops (nan: no such force); None without the state."""
+    r = stage_of(g)
+    if r is None or not (path := structure.state_path(r)).is_file():
+        return None
+    s = state_file.load(path)
+    ids, n = s.ids[s.contact], len(s.radius)
+    parts = connected_components(coo_matrix((np.ones(len(ids)), (ids[:, 0], ids[:, 1])), shape=(n, n)), directed=False)[0]
+    loop = ~contacts.bridges(ids, n)
+    big = np.abs(s.fn[s.contact]) > tail
+    return (len(ids) - n + parts) / n, float(loop.mean()), float(loop[big].mean()) if big.any() else np.nan
+
+
+def loops(df: pd.DataFrame, n: int = PAPER_N) -> list[dict]:
+    """Where the large-RR forces of section V C lie: on the loops of the contact graph, at P = 0 and at P* = 0.01
+    (the paper: as z -> 2 "the force network has a vanishing number of loops")."""
+    large = large_rr_rows(df, n)
+    rows = []
+    for label, pick in (("P = 0", lambda g: next((r for _, r in g.iterrows() if r.stage == "prep-p0"), None)), ("P* = 0.01", at_pressure(0.01))):
+        shares = [x for _, g in large.groupby("sample") if (x := loop_shares(g, pick)) is not None]
+        rows += [statement(f"independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, {label}", "V C",
+                           "vanishing", [x[0] for x in shares], digits=4),
+                 statement(f"its contacts on loops (not bridges), {label}", "V C", "-", [x[1] for x in shares]),
+                 statement(f"of its contacts with |N| > F0/5, those on loops, {label}", "V C", "-", [x[2] for x in shares])]
+    return rows
+
+
 def last_unload(p_star: float):
     """A pick: the sample's last unloading row at p_star (the end of its cycle)."""
     return lambda g: structure.stage_at(g.iloc[::-1], p_star, branch="unload")
@@ -321,7 +354,7 @@ def rows(df: pd.DataFrame, tabs: dict, paper, n: int = PAPER_N) -> list[dict]:
     mod = mod[mod.mechanism.fillna("").astype(str) == ""] if len(mod) else pd.DataFrame(columns=MODULI_COLUMNS)
     return [*isolated(main, paper), *rattlers(mod, paper), *backbone_range(mod, paper), *contacts_gained(main, paper),
             *cohesionless_gain(main, paper), *distant_pairs(main, paper), *reuss_ratio(mod, paper), *energy_shares(mod, paper),
-            *chains(main, df, paper, n), *force_shapes(main, df, paper, n)]
+            *chains(main, df, paper, n), *force_shapes(main, df, paper, n), *loops(df, n)]
 
 
 def table(statements: list[dict]) -> list[str]:

@@ -116,3 +116,16 @@ def test_the_bootstrap_over_samples_brackets_the_truth():
     assert 0 < b["errors"]["phi0"] < 0.05
     with pytest.raises(ValueError, match="at least two samples"):
         consolidation.bootstrap_eq11(curves[:1], 0.0237)
+
+
+def test_the_bridges_of_a_contact_graph_are_the_edges_on_no_loop():
+    """A triangle with a two-edge tail, a square, a disk alone and a pair joined twice: only the tail's edges are
+    bridges, whatever the order of the edges; a long chain is all bridges, and closed into a ring none."""
+    ids = np.array([[0, 1], [1, 2], [2, 0], [2, 3], [3, 4], [5, 6], [6, 7], [7, 8], [8, 5], [10, 11], [11, 10]])
+    b = contacts.bridges(ids, 12)
+    assert b.tolist() == [False, False, False, True, True, False, False, False, False, False, False]
+    perm = np.random.default_rng(1).permutation(len(ids))
+    assert (contacts.bridges(ids[perm][:, ::-1], 12) == b[perm]).all()
+    chain = np.column_stack([np.arange(999), np.arange(1, 1000)])
+    assert contacts.bridges(chain, 1000).all()
+    assert not contacts.bridges(np.vstack([chain, [[999, 0]]]), 1000).any()

@@ -515,7 +515,8 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     """Two type 2 RR samples at N = 1400 (gaining 10 % and 20 % of their contacts from P* = 0.01 to 13.34, with
     distant attractions 1 % and 3 % of the interactions at most on the loading, 4 % on the unloading), whose states
     are square lattices with only the horizontal bonds as contacts: every disk has two contacts, x22 = 1; a large-RR
-    sample whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0), with known normal forces; a type 1
+    sample whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0, every contact on a loop), with known
+    normal forces, and whose P = 0 state is a tree; a type 1
     sample without distant pairs whose disk 0 has no interaction (a smaller disk, 200 D0 from its neighbours, caught by
     the next state); a cohesionless sample whose z goes from 2.5 to 2.9
     as Phi gains 0.004; a sample at N = 400 that stays out."""
@@ -530,9 +531,13 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     for name, n, gain, distant in (("a", 1400, 0.1, 0.01), ("b", 1400, 0.2, 0.03), ("small", 400, 0.5, 0.5)):
         write_sample(tmp_path / "series" / name, ContactLaw(mur_over_a=0.005), Preparation(kind="type2", n=n), rows(gain, distant),
                      {"00-load-p0.01": strands, "25-load-p13.34": strands})
+    # its P = 0 state a comb, a tree: the rows' bonds but their wrap-around ones, and column 0's (bond 2k: disk k to
+    # its right, 2k + 1: up)
+    k = np.arange(m) // 2
+    comb = lattice_state(n_side=4, contact=np.where(np.arange(m) % 2 == 0, k % 4 < 3, (k % 4 == 0) & (k // 4 < 3)), fn=np.full(m, 0.5))
     write_sample(tmp_path / "series" / "large", ContactLaw(mur_over_a=0.5), Preparation(kind="type2", n=1400),
-                 [summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.70)],
-                 {"00-load-p0.01": lattice_state(n_side=4, fn=np.repeat([0.25, -0.15, 0.0, 0.0], m // 4)), "25-load-p13.34": strands})
+                 [summary_row("prep-p0", 0.0, 0.36, branch="prep"), summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.70)],
+                 {"prep-p0": comb, "00-load-p0.01": lattice_state(n_side=4, fn=np.repeat([0.25, -0.15, 0.0, 0.0], m // 4)), "25-load-p13.34": strands})
     full = lattice_state(n_side=4)
     keep = ~(full.ids == 0).any(axis=1)  # disk 0 loses its four interactions: 1 disk in 16 with none
     per_pair = ("ids", "branch", "normal", "contact", "fn_elastic", "fn_adhesive", "fn_viscous", "ft", "ft_viscous", "rolling_moment")
@@ -576,6 +581,11 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     tails = next(r for k, r in got.items() if k.startswith("P(N) just beyond F0/5"))
     assert tails["ours"] == "2.5000 (one sample)"
     assert got["the largest N / F0 after the cycle (P* = 0.01, unloading), type 2 without RR"]["ours"] == "missing"
+    # loops: the comb has none (15 contacts, 16 disks, one part); the full periodic lattice 32 - 16 + 1, every contact on one
+    assert got["independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, P = 0"]["ours"] == "0.0000 (one sample)"
+    assert got["of its contacts with |N| > F0/5, those on loops, P = 0"]["ours"] == "0.000 (one sample)"
+    assert got["independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, P* = 0.01"]["ours"] == "1.0625 (one sample)"
+    assert got["its contacts on loops (not bridges), P* = 0.01"]["ours"] == "1.000 (one sample)"
     assert got["z gained over the cohesionless loading, its first state to its last (%)"]["ours"] == "16.0 (one sample)"  # 2.5 -> 2.9
     assert got["Phi gained there"]["ours"] == "0.0040 (one sample)"
 
