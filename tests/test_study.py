@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 from yade import O
 
+import state as state_file
 from conftest import ROOT, YADE_EXECUTABLE
 from params import ContactLaw, Loading, Preparation
 from study import Study, StudyError
@@ -446,11 +447,15 @@ def test_a_step_rerun_at_the_state_s_own_pressure_changes_nothing_whatever_the_c
     folder, _ = reference
     state, p = folder / "states" / "01-load-p0.01334.npz", 0.01 * 10 ** (1 / 8)
     out = tmp_path / "one"
-    result = run_one_step(state, "--to", p, "--set", "cell_mass=1,0.01", "--out", out)
+    result = run_one_step(state, "--to", p, "--set", "cell_mass=1,0.01", "--out", out, "--states")
     assert result.returncode == 0, result.stderr[-2000:]
     rows = pd.read_csv(out / "runs.csv")
     assert list(rows.value) == [1.0, 0.01]
     assert rows.equilibrated.all()
+    # --states: each end state a state file of the study, with the run's loading and row
+    end = state_file.load(out / "state-0.01.npz")
+    assert np.pi * (end.radius**2).sum() / np.prod(end.cell) == pytest.approx(rows.phi.iloc[1], abs=1e-12)
+    assert end.meta["loading"]["cell_mass"] == 0.01 and end.meta["one_step"]["value"] == 0.01 and end.meta["law"]["cohesive"]
     # an equilibrium under p (stress within 1e-5 F0 / a of p, i.e. 7.5e-4 p) stays one: same Phi, the stress held at p
     assert np.allclose(rows.phi, rows.phi_start, rtol=0, atol=1e-5)
     assert (rows.peak_stress_over_p < 1.01).all() and (rows.lowest_stress_over_p > 0.99).all()

@@ -1,7 +1,7 @@
 """One pressure step (loading or unloading), rerun from a saved equilibrium state with other values of a numerical
 setting: how much does the step's collapse depend on it?  Run by yade:
 
-    yade -n -x yade-scripts/one_step.py STATE --to P --set NAME=V1,V2,... [--with NAME=V,...] [--out FOLDER]
+    yade -n -x yade-scripts/one_step.py STATE --to P --set NAME=V1,V2,... [--with NAME=V,...] [--out FOLDER] [--states]
 
 STATE is an engine-free state file of a study (results/<table>/<sample>/states/<stage>.npz):
 its law and loading parameters are read from it.  For each value V of the Loading parameter
@@ -12,6 +12,10 @@ without) exactly as a stage of the study is (compression.equilibrate), while the
 and the cell's strain rates are recorded every --sample inertial times.  --with holds other
 Loading parameters at given values in every run (e.g. quench_time=5000: a compression slower
 than the default quench_time is not quenched on the way).
+
+With --states, each value's end state is also written, as a state file of the study (export.py), to
+FOLDER/state-<V>.npz: its meta data has the state's description, law and preparation, the run's loading (the value
+set), and the run's row (key one_step), so that the analyses read it as any state (its force distribution, say).
 
 FOLDER (default results/one-step/<sample>-<stage>-<NAME>[-<HELD><V>...]/) receives trace-<V>.csv per value
 (V to 10 digits; t in inertial times T from the start; sigma1, sigma2 in the scene's units,
@@ -37,6 +41,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 from yade import O  # noqa: E402
 
 import compression  # noqa: E402
+import export  # noqa: E402
 import measure  # noqa: E402
 import restore  # noqa: E402
 from params import ContactLaw, Loading, ParameterError  # noqa: E402
@@ -69,6 +74,7 @@ def arguments(argv):
     p.add_argument("--with", dest="held", default="", help="NAME=V,NAME=V,...: other Loading parameters held at V in every run")
     p.add_argument("--sample", type=float, default=0.05, help="time between two trace rows, in inertial times (0.05)")
     p.add_argument("--out", type=Path, help="output folder")
+    p.add_argument("--states", action="store_true", help="also write each value's end state, FOLDER/state-<V>.npz")
     return p.parse_args(argv)
 
 
@@ -155,6 +161,10 @@ def main(argv):
             w.writerow(TRACE_COLUMNS)
             w.writerows(rows)
         row = dict(source, value=value, **row, git=git_revision(), plugin=plugin_build(), yade=yade_version(), threads=int(O.numThreads))
+        if a.states:
+            export.write(out / f"state-{value:.10g}.npz", meta=dict(description=meta.get("description", ""), law=dataclasses.asdict(law),
+                                                                    preparation=meta.get("preparation", {}),
+                                                                    loading=dataclasses.asdict(loading), one_step=row))
         append_row(runs, row)
         print(f"  Phi {row['phi_start']:.4f} -> {row['phi']:.4f} in {row['duration']:.1f} T ({row['wall_time_s']:.0f} s), "
               f"stress/P from {row['lowest_stress_over_p']:.2f} to {row['peak_stress_over_p']:.2f}", flush=True)
