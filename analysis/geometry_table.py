@@ -4,7 +4,8 @@ cached in <sample>/geometry.json by report_geometry.measure (the states it asks 
 One entry per state file: scattering.of_state's curve I(k) and fit (d_F from the slope and from the fit, xi, its
 error, or the reason there is no fractal range) and pores.of_state's xi', pore count and spanning pores. An entry is
 recomputed when its state file or the code that reads and measures it (state.py, scattering.py, pores.py) changes:
-the CRC-32 of the file and of that code is its key. The measures take some 0.2 s a state, 1.5 minutes for the report's 470.
+the CRC-32 of the file and of that code is its key. The measures take some 0.2 s a state, 1.5 minutes for the
+report's 470.
 """
 from __future__ import annotations
 
