@@ -516,10 +516,9 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     distant attractions 1 % and 3 % of the interactions at most on the loading, 4 % on the unloading), whose states
     are square lattices with only the horizontal bonds as contacts: every disk has two contacts, x22 = 1; a large-RR
     sample whose one state with Phi from 0.4 to 0.5 is the full lattice (x22 = 0, every contact on a loop), with known
-    normal forces, and whose P = 0 state is a tree; a type 1
-    sample without distant pairs whose disk 0 has no interaction (a smaller disk, 200 D0 from its neighbours, caught by
-    the next state); a cohesionless sample whose z goes from 2.5 to 2.9
-    as Phi gains 0.004; a sample at N = 400 that stays out."""
+    normal forces, and whose P = 0 state is a tree; a type 1 sample without distant pairs whose disk 0 has no
+    interaction (a smaller disk, 200 D0 from its neighbours, caught by the next state); a cohesionless sample whose z
+    goes from 2.5 to 2.9 as Phi gains 0.004; a sample at N = 400 that stays out."""
     def rows(gain, distant):
         lo, hi, un = summary_row("00-load-p0.01", 0.01, 0.45), summary_row("25-load-p13.34", 13.34, 0.78), summary_row("26-unload-p10", 10.0, 0.78, "unload")
         hi.update(z_contacts=4.0 * (1 + gain))
