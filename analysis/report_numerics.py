@@ -452,7 +452,7 @@ def saved_equilibrium(df: pd.DataFrame) -> list[str]:
     stress |sigma_12| / P the checked states carry (under P > 0), which no criterion bounds; the stages
     not equilibrated, by name, and the files with no record of their run (meta), which cannot be checked."""
     lines = ["| study | state files | equilibrated (the run's check) | largest residual / tolerance, recomputed: force, moment, "
-             "stress, kinetic | recomputed >= 1 | largest difference from the run's record / tolerance | shear stress |sigma_12| / P: median, "
+             "stress, kinetic | recomputed >= 1 | largest difference from the run's record / tolerance | shear stress abs(sigma_12) / P: median, "
              "largest | not checked: not equilibrated (or no record of the run) |",
              "|---|---|---|---|---|---|---|---|"]
     without = []

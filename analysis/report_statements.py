@@ -278,7 +278,7 @@ def loops(df: pd.DataFrame, n: int = PAPER_N) -> list[dict]:
         rows += [statement(f"independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, {label}", "V C",
                            "vanishing", [x[0] for x in shares], digits=4),
                  statement(f"its contacts on loops (not bridges), {label}", "V C", "-", [x[1] for x in shares]),
-                 statement(f"of its contacts with |N| > F0/5, those on loops, {label}", "V C", "-", [x[2] for x in shares])]
+                 statement(f"of its contacts with abs(N) > F0/5, those on loops, {label}", "V C", "-", [x[2] for x in shares])]
     return rows
 
 

@@ -1,6 +1,7 @@
 """The report's structure sections on a hand-built sample whose contact changes are known."""
 import dataclasses
 import json
+import re
 
 import numpy as np
 import pandas as pd
@@ -32,6 +33,21 @@ def write_sample(folder, law, prep, rows, states, loading=Loading()):
         save(s, folder / "states" / f"{name}.npz")
 
 
+def malformed_table_rows(text: str) -> list[str]:
+    """The rows of the Markdown tables of text whose cell count is not their header's (a stray "|" in a cell)."""
+    bad, header = [], None
+    for line in text.splitlines():
+        if not line.startswith("|"):
+            header = None
+            continue
+        cells = len(re.findall(r"(?<!\\)\|", line))
+        if header is None:
+            header = cells
+        elif cells != header:
+            bad.append(line)
+    return bad
+
+
 def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_states(tmp_path):
     a = lattice_state(n_side=6)
     m = len(a.ids)
@@ -59,6 +75,7 @@ def test_table_iv_the_displacement_field_and_the_contact_history_come_from_the_s
     assert "| 04-load-p0.03162 | P* = 0.03162 | 0.0001 | 5.000e-01 | 5.000e-01 |" in stages  # in t2RR's section of the appendix
     assert (out / "moduli.png").is_file() and (out / "eq7_elastic_prediction.png").is_file() and (out / "force_pdf_scaled.png").is_file()
     assert (folder / "moduli.csv").is_file()
+    assert malformed_table_rows(text) == [] and malformed_table_rows(stages) == []
 
 
 def test_error_against_run_time_compares_each_setting_with_the_most_accurate_one(tmp_path):
@@ -582,7 +599,7 @@ def test_the_numbers_of_the_papers_text_come_from_the_summaries_the_moduli_and_t
     assert got["the largest N / F0 after the cycle (P* = 0.01, unloading), type 2 without RR"]["ours"] == "missing"
     # loops: the comb has none (15 contacts, 16 disks, one part); the full periodic lattice 32 - 16 + 1, every contact on one
     assert got["independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, P = 0"]["ours"] == "0.0000 (one sample)"
-    assert got["of its contacts with |N| > F0/5, those on loops, P = 0"]["ours"] == "0.000 (one sample)"
+    assert got["of its contacts with abs(N) > F0/5, those on loops, P = 0"]["ours"] == "0.000 (one sample)"
     assert got["independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, P* = 0.01"]["ours"] == "1.0625 (one sample)"
     assert got["its contacts on loops (not bridges), P* = 0.01"]["ours"] == "1.000 (one sample)"
     assert got["z gained over the cohesionless loading, its first state to its last (%)"]["ours"] == "16.0 (one sample)"  # 2.5 -> 2.9
