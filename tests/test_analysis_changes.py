@@ -129,3 +129,13 @@ def test_the_bridges_of_a_contact_graph_are_the_edges_on_no_loop():
     chain = np.column_stack([np.arange(999), np.arange(1, 1000)])
     assert contacts.bridges(chain, 1000).all()
     assert not contacts.bridges(np.vstack([chain, [[999, 0]]]), 1000).any()
+
+
+def test_isolated_disks_are_found_with_their_gap_across_the_periodic_boundary():
+    """Three disks in a 10 x 10 cell: 0 and 1 interact; 2 has none, its nearest perimeter 0.25 away through the
+    boundary (x = 9.8 against disk 0 at x = 0.5: 0.7 apart, radii 0.2 and 0.25), moving at 0.05."""
+    s = State(dict(pos=np.array([[0.5, 5.0], [1.0, 5.0], [9.8, 5.0]]), radius=np.array([0.25, 0.25, 0.2]), cell=np.array([10.0, 10.0]),
+                   vel=np.array([[0.0, 0.0], [0.0, 0.0], [0.03, -0.04]]), ids=np.array([[0, 1]])), {})
+    free = coordination.isolated(s)
+    assert free["ids"].tolist() == [2]
+    assert free["gap"][0] == pytest.approx(0.7 - 0.25 - 0.2) and free["diameter"][0] == 0.4 and free["speed"][0] == pytest.approx(0.05)
