@@ -19,6 +19,7 @@ import network  # noqa: E402
 import plotting  # noqa: E402
 import state as state_file  # noqa: E402
 import stiffness  # noqa: E402
+from report_numerics import mean_pm  # noqa: E402
 from samples import PAPER_N, in_file_name, law_of  # noqa: E402
 
 
@@ -161,7 +162,7 @@ def summary(tabs: dict, df: pd.DataFrame, n: int = PAPER_N) -> list[str]:
     over the samples of each case of Table II at N = n (the main series' preparation, mu_R/a = 0 or 0.005), each at
     its own K_R; mechanisms (floppy states) left out of the means and counted."""
     def cell(x: pd.Series, fmt: str = ".3g", spread: str = ".2g") -> str:
-        return "-" if x.empty else f"{x.mean():{fmt}}" + (f" +- {x.std(ddof=1):{spread}}" if len(x) > 1 else "")
+        return "-" if x.empty else mean_pm(x, fmt, spread)
 
     t = main_series(tabs, df, n)
     if t.empty:
