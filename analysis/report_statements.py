@@ -253,35 +253,6 @@ def contact_forces(g: pd.DataFrame, stage_of) -> np.ndarray | None:
     return s.fn[s.contact]
 
 
-def loop_shares(g: pd.DataFrame, stage_of, tail: float = 0.2) -> tuple[float, float, float] | None:
-    """In the state stage_of(g) picks, the independent loops of the contact graph per disk (contacts - disks +
-    connected parts, over disks), the share of the contacts on loops (contacts.bridges: no bridge), and the share of
-    those with |N| > tail F0 on loops (nan: no such force); None without the state."""
-    r = stage_of(g)
-    if r is None or not (path := structure.state_path(r)).is_file():
-        return None
-    s = state_file.load(path)
-    ids, n = s.ids[s.contact], len(s.radius)
-    parts = connected_components(coo_matrix((np.ones(len(ids)), (ids[:, 0], ids[:, 1])), shape=(n, n)), directed=False)[0]
-    loop = ~contacts.bridges(ids, n)
-    big = np.abs(s.fn[s.contact]) > tail
-    return (len(ids) - n + parts) / n, float(loop.mean()), float(loop[big].mean()) if big.any() else np.nan
-
-
-def loops(df: pd.DataFrame, n: int = PAPER_N) -> list[dict]:
-    """Where the large-RR forces of section V C lie: on the loops of the contact graph, at P = 0 and at P* = 0.01
-    (the paper: as z -> 2 "the force network has a vanishing number of loops")."""
-    large = large_rr_rows(df, n)
-    rows = []
-    for label, pick in (("P = 0", lambda g: next((r for _, r in g.iterrows() if r.stage == "prep-p0"), None)), ("P* = 0.01", at_pressure(0.01))):
-        shares = [x for _, g in large.groupby("sample") if (x := loop_shares(g, pick)) is not None]
-        rows += [statement(f"independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, {label}", "V C",
-                           "vanishing", [x[0] for x in shares], digits=4),
-                 statement(f"its contacts on loops (not bridges), {label}", "V C", "-", [x[1] for x in shares]),
-                 statement(f"of its contacts with abs(N) > F0/5, those on loops, {label}", "V C", "-", [x[2] for x in shares])]
-    return rows
-
-
 def last_unload(p_star: float):
     """A pick: the sample's last unloading row at p_star (the end of its cycle)."""
     return lambda g: structure.stage_at(g.iloc[::-1], p_star, branch="unload")
@@ -309,6 +280,35 @@ def force_shapes(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) 
             statement("the same, without RR", "V C", "much larger (Fig. 18)", values(free, one, edge), digits=4),
             statement("the largest N / F0 after the cycle (P* = 0.01, unloading), type 2 without RR", "V A 4", f"{lo:g} or {hi:g}",
                       values(free, last_unload(0.01), lambda f: float(f.max())), digits=2)]
+
+
+def loop_shares(g: pd.DataFrame, stage_of, tail: float = 0.2) -> tuple[float, float, float] | None:
+    """In the state stage_of(g) picks, the independent loops of the contact graph per disk (contacts - disks +
+    connected parts, over disks), the share of the contacts on loops (contacts.bridges: no bridge), and the share of
+    those with |N| > tail F0 on loops (nan: no such force); None without the state."""
+    r = stage_of(g)
+    if r is None or not (path := structure.state_path(r)).is_file():
+        return None
+    s = state_file.load(path)
+    ids, n = s.ids[s.contact], len(s.radius)
+    parts = connected_components(coo_matrix((np.ones(len(ids)), (ids[:, 0], ids[:, 1])), shape=(n, n)), directed=False)[0]
+    loop = ~contacts.bridges(ids, n)
+    big = np.abs(s.fn[s.contact]) > tail
+    return (len(ids) - n + parts) / n, float(loop.mean()), float(loop[big].mean()) if big.any() else np.nan
+
+
+def loops(df: pd.DataFrame, n: int = PAPER_N) -> list[dict]:
+    """Where the large-RR forces of section V C lie: on the loops of the contact graph, at P = 0 and at P* = 0.01
+    (the paper: as z -> 2 "the force network has a vanishing number of loops")."""
+    large = large_rr_rows(df, n)
+    rows = []
+    for label, pick in (("P = 0", lambda g: next((r for _, r in g.iterrows() if r.stage == "prep-p0"), None)), ("P* = 0.01", at_pressure(0.01))):
+        shares = [x for _, g in large.groupby("sample") if (x := loop_shares(g, pick)) is not None]
+        rows += [statement(f"independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, {label}", "V C",
+                           "vanishing", [x[0] for x in shares], digits=4),
+                 statement(f"its contacts on loops (not bridges), {label}", "V C", "-", [x[1] for x in shares]),
+                 statement(f"of its contacts with abs(N) > F0/5, those on loops, {label}", "V C", "-", [x[2] for x in shares])]
+    return rows
 
 
 def figure_force_shapes(main: pd.DataFrame, df: pd.DataFrame, out, n: int = PAPER_N) -> str | None:
