@@ -301,14 +301,14 @@ def loops(df: pd.DataFrame, n: int = PAPER_N) -> list[dict]:
     """Where the large-RR forces of section V C lie: on the loops of the contact graph, at P = 0 and at P* = 0.01
     (the paper: as z -> 2 "the force network has a vanishing number of loops")."""
     large = large_rr_rows(df, n)
-    rows = []
+    out = []
     for label, pick in (("P = 0", lambda g: next((r for _, r in g.iterrows() if r.stage == "prep-p0"), None)), ("P* = 0.01", at_pressure(0.01))):
         shares = [x for _, g in large.groupby("sample") if (x := loop_shares(g, pick)) is not None]
-        rows += [statement(f"independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, {label}", "V C",
+        out += [statement(f"independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, {label}", "V C",
                            "vanishing", [x[0] for x in shares], digits=4),
                  statement(f"its contacts on loops (not bridges), {label}", "V C", "-", [x[1] for x in shares]),
                  statement(f"of its contacts with abs(N) > F0/5, those on loops, {label}", "V C", "-", [x[2] for x in shares])]
-    return rows
+    return out
 
 
 def figure_force_shapes(main: pd.DataFrame, df: pd.DataFrame, out, n: int = PAPER_N) -> str | None:
