@@ -60,7 +60,7 @@ def isolated(state) -> dict:
         d -= cell * np.round(d / cell)
         gap = np.hypot(d[:, 0], d[:, 1]) - radius - radius[i]
         gap[i] = np.inf
-        gaps[k] = gap.min() if n > 1 else np.inf
+        gaps[k] = gap.min()
     return dict(ids=ids, diameter=2 * radius[ids], gap=gaps, speed=np.hypot(*np.asarray(state.vel, float)[ids].T))
 
 

@@ -174,11 +174,12 @@ def isolated(main: pd.DataFrame, paper) -> list[dict]:
             free = coordination.isolated(first)
             shares.append(len(free["ids"]) / float(len(first.radius)))
             if len(free["ids"]):
-                caught = [r.p_star for _, r in g.iterrows() if structure.state_path(r).is_file()
-                          and not len(coordination.isolated(state_file.load(structure.state_path(r)))["ids"])]
+                later = (r for _, r in g.iloc[1:].iterrows() if structure.state_path(r).is_file())  # read until one has none
+                none_left = (r.p_star for r in later if not len(coordination.isolated(state_file.load(structure.state_path(r)))["ids"]))
+                caught = next(none_left, np.nan)
                 d0 = samples.law_of(g.iloc[0].folder)["d0_over_a"]
                 lone.append(dict(gap=free["gap"].min() / d0, diameter=free["diameter"].max(),
-                                 time=(free["gap"] / np.maximum(free["speed"], 1e-300)).min(), caught=caught[0] if caught else np.nan))
+                                 time=(free["gap"] / np.maximum(free["speed"], 1e-300)).min(), caught=caught))
         rows.append(statement(f"disks with no interaction, first state (P* = 0.01), {label}", "II C",
                               f"{paper('isolated_disks', 'cohesive')[0]:g} (none)", shares, digits=4))
         if lone:
