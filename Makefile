@@ -40,6 +40,9 @@
 #                    (the last three bind: about 2 h), both with 0.0001 (2 h), and the default sample with
 #                    0.0001 and quench_time 5000 (no quench before the compression ends: 0.5 h); values
 #                    already run are skipped
+#   make first-compression  the large-RR gel's first compression (P* = 0 -> 0.01) at I_a = 1e-4 and at the default,
+#                    from t2RR-large-ld's gel (yade-scripts/tables/first-compression.table; some 4 h on one core);
+#                    its rows' folders get that gel's states and summary rows once, and rerunning resumes
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
 # the ccache in $(COHESIVE_CACHE) (machine-level, shared by clones).
@@ -62,7 +65,7 @@ PROGRESS     := $(wildcard results/*/*/stages.json results/*/*/progress.json res
                 $(wildcard yade-scripts/tables/*.table)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report bench bench-stages bench-quench bench-builds bench-moduli one-step clean-build
+.PHONY: deps yade which-yade run test study report bench bench-stages bench-quench bench-builds bench-moduli one-step first-compression clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -128,6 +131,16 @@ one-step: $(YADE)
 	for s in special-n1400/t2RR-v0.095 default/t2RR-n300; do $(ONE_STEP) results/$$s/states/prep-p0.npz --to 0.01 \
 		--set i_a=0.0001 || exit 1; done
 	$(ONE_STEP) results/default/t2RR-n300/states/prep-p0.npz --to 0.01 --set i_a=0.0001 --with quench_time=5000
+
+# each row's folder starts with t2RR-large-ld's gel: its prep-aggregated and prep-p0 states and summary rows
+FIRST_TABLE  := yade-scripts/tables/first-compression.table
+FIRST_GEL    := results/special-n1400/t2RR-large-ld
+first-compression: $(YADE)
+	for s in $$(awk '!/^#/ && NF && $$1 != "description" {print $$1}' $(FIRST_TABLE)); do d=results/first-compression/$$s; \
+		[ -f $$d/summary.csv ] && continue; mkdir -p $$d/states && \
+		cp $(FIRST_GEL)/states/prep-aggregated.npz $(FIRST_GEL)/states/prep-p0.npz $$d/states/ && \
+		awk -F, 'NR == 1 || $$1 == "prep-aggregated" || $$1 == "prep-p0"' $(FIRST_GEL)/summary.csv > $$d/summary.csv || exit 1; done
+	$(MAKE) study TABLE=$(FIRST_TABLE)
 
 run: $(YADE)
 	$(MAKE) study TABLE=yade-scripts/tables/default.table

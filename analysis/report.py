@@ -37,6 +37,7 @@ import forces  # noqa: E402
 import network  # noqa: E402
 import plotting  # noqa: E402
 import report_cases as cases  # noqa: E402
+import report_compression_rate as compression_rate  # noqa: E402
 import report_elastic as elastic  # noqa: E402
 import report_geometry as geometry  # noqa: E402
 import report_numerics as numerics  # noqa: E402
@@ -88,7 +89,7 @@ def mean_std(values):
 
 
 #: studies of the numerics (issue 6), left out of the physics sections (their own sections and the provenance show them)
-NUMERICS_STUDIES = ("extremes", "error-vs-time", "quench-zeta", "cell-dynamics")
+NUMERICS_STUDIES = ("extremes", "error-vs-time", "quench-zeta", "cell-dynamics", "first-compression")
 
 #: the report's appendix, beside report.md: each sample's stage table and the microstructure of its states
 STAGES_FILE = "report-stages.md"
@@ -906,6 +907,15 @@ def write(results: Path, out: Path) -> Path:
                                                   "type2": paper("Phi", "type 2 noRR P*=0.01")}), "",
                   "## The quench's damping ratio (issue 6)", "", *numerics.quench_zeta(every),
                   "At N = 1400, real stages rerun with a setting changed:", "", *numerics.stage_variants(results),
+                  "## The first compression's rate with large RR (issue 6)", "",
+                  "The large-RR gel (mu_R/a = 0.5) compressed from P = 0 to P* = 0.01 at the default I_a, where the cell's inertia "
+                  "binds, and at I_a = 1e-4, which binds (yade-scripts/tables/first-compression.table, `make first-compression`): "
+                  "does the slower compression leave fewer forces beyond F0/5 (section V C: \"extremely scarce\")? The first rows "
+                  "ran it first; the table's rows start from their gel's P = 0 state (rebuilt from its state file, so even the "
+                  "control at the default I_a follows another trajectory). Forces in F0, compression positive. "
+                  "The work left counts their stage at the default rate's cost.", "",
+                  *compression_rate.table(every), "",
+                  f"![P(N) against the first compression's rate]({name})" if (name := compression_rate.figure(every, out)) else "", "",
                   *one_step]
         parts += ["## Force networks (Figs. 2-4, 20, 25)", "", *paper_networks(pooled, out), "",
                   "Every sample's, at P = 0 (type 2), at its lowest pressure and at its last stage:", "",

@@ -259,6 +259,12 @@ def last_unload(p_star: float):
     return lambda g: structure.stage_at(g.iloc[::-1], p_star, branch="unload")
 
 
+def tail_density(f: np.ndarray) -> float:
+    """P(N) just beyond F0/5 and -F0/10 (section V C): the share of the normal forces f (N / F0) in 0.2 <= N/F0 < 0.3
+    or -0.2 <= N/F0 < -0.1, per unit N / F0 (the two bins' width, 0.2)."""
+    return float((((f >= 0.2) & (f < 0.3)) | ((f >= -0.2) & (f < -0.1))).mean() / 0.2)
+
+
 def force_shapes(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) -> list[dict]:
     """Section V C's force distributions with large RR, each beside the main series' samples without RR (Fig. 18's),
     and section V A 4's largest force left after the cycle: P(N) just beyond F0/5 and -F0/10 (over 0.2 <= N/F0 < 0.3
@@ -269,13 +275,12 @@ def force_shapes(main: pd.DataFrame, df: pd.DataFrame, paper, n: int = PAPER_N) 
 
     def values(t, pick, measure):
         return [measure(f) for _, g in t.groupby("sample") if (f := contact_forces(g, pick)) is not None and len(f)]
-    tails = lambda f: float((((f >= 0.2) & (f < 0.3)) | ((f >= -0.2) & (f < -0.1))).mean() / 0.2)  # noqa: E731
     edge = lambda f: float(((f >= -1.0) & (f < -0.9)).mean() / 0.1)  # noqa: E731
     low, one = at_pressure(0.01), at_pressure(1.0)
     lo, hi = paper("largest force after the cycle", "noRR min")[0], paper("largest force after the cycle", "noRR max")[0]
     return [statement("P(N) just beyond F0/5 and -F0/10 (N/F0 from 0.2 to 0.3 and -0.2 to -0.1), type 2 with mu_R/a = 0.5, P* = 0.01", "V C",
-                      f"extremely scarce (P(N) about {paper('P(N) tails', 'large RR P*=0.01')[0]:g} there)", values(large, low, tails), digits=4),
-            statement("the same, without RR", "V C", "wider", values(free, low, tails), digits=4),
+                      f"extremely scarce (P(N) about {paper('P(N) tails', 'large RR P*=0.01')[0]:g} there)", values(large, low, tail_density), digits=4),
+            statement("the same, without RR", "V C", "wider", values(free, low, tail_density), digits=4),
             statement("P(N) from -F0 to -0.9 F0 (per F0), type 2 with mu_R/a = 0.5, P* = 1", "V C",
                       f"below {paper('P(N) near -F0', 'large RR P*=1')[0]:g}", values(large, one, edge), digits=4),
             statement("the same, without RR", "V C", "much larger (Fig. 18)", values(free, one, edge), digits=4),
@@ -312,6 +317,18 @@ def loops(df: pd.DataFrame, n: int = PAPER_N) -> list[dict]:
     return out
 
 
+def force_pdf(ax, f: np.ndarray, label: str) -> None:
+    """P(N) of the normal forces f (N / F0) on ax, log scale, in bins of F0/20 from -F0 (empty bins left out)."""
+    h, edges = np.histogram(f, bins=np.arange(-1.0, max(1.0, f.max()) + 0.05, 0.05), density=True)
+    ax.semilogy(0.5 * (edges[1:] + edges[:-1]), np.where(h > 0, h, np.nan), "o-", ms=3, label=label)
+
+
+def mark_tail_bounds(ax) -> None:
+    """Section V C's bounds N = F0/5 and -F0/10, dotted."""
+    for x in (0.2, -0.1):
+        ax.axvline(x, color="0.6", lw=0.8, ls=":")
+
+
 def figure_force_shapes(main: pd.DataFrame, df: pd.DataFrame, out, n: int = PAPER_N) -> str | None:
     """P(N) of the contacts with large RR (mu_R/a = 0.5) against the main series' (mu_R/a = 0 and 0.005, pooled over
     their samples) at P* = 0.01 and 1, the bounds of section V C's statements marked (N = F0/5, -F0/10; P(N) = 1e-3
@@ -325,12 +342,9 @@ def figure_force_shapes(main: pd.DataFrame, df: pd.DataFrame, out, n: int = PAPE
             forces_ = [f for _, g in t.groupby("sample") if (f := contact_forces(g, at_pressure(p_star))) is not None and len(f)]
             if not forces_:
                 continue
-            f = np.concatenate(forces_)
-            h, edges = np.histogram(f, bins=np.arange(-1.0, max(1.0, f.max()) + 0.05, 0.05), density=True)
-            ax.semilogy(0.5 * (edges[1:] + edges[:-1]), np.where(h > 0, h, np.nan), "o-", ms=3, label=f"{label} ({len(forces_)} sample{'s' if len(forces_) > 1 else ''})")
+            force_pdf(ax, np.concatenate(forces_), f"{label} ({len(forces_)} sample{'s' if len(forces_) > 1 else ''})")
             drawn = True
-        for x in (0.2, -0.1):
-            ax.axvline(x, color="0.6", lw=0.8, ls=":")
+        mark_tail_bounds(ax)
         ax.axhline(level, color="0.6", lw=0.8, ls="--")
         ax.set_title(f"type 2, P* = {p_star:g} (dotted: N = F0/5, -F0/10; dashed: P(N) = {level:g})", fontsize=8)
         ax.set_xlabel("N / F0 (contacts)")

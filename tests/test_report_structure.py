@@ -8,6 +8,7 @@ import pandas as pd
 
 import report
 import report_cases as cases
+import report_compression_rate
 import report_elastic as elastic
 import report_geometry
 import report_statements
@@ -616,3 +617,30 @@ def test_the_large_rr_force_figure_needs_a_state_and_draws_one(tmp_path):
     save(lattice_state(n_side=4, fn=np.linspace(-0.5, 0.5, m)), tmp_path / "series" / "large" / "states" / "00-load-p0.01.npz")
     name = report_statements.figure_force_shapes(report_statements.main_rows(df), df, tmp_path)
     assert name == "force_pdf_large_rr.png" and (tmp_path / name).is_file()
+
+
+def test_the_first_compressions_rate_table_counts_the_forces_beyond_f0_over_5_and_the_loops(tmp_path):
+    """A reference large-RR sample whose P* = 0.01 state is the full periodic 4 x 4 lattice with a quarter of its 32
+    contacts at N = 0.25 F0 and a quarter at -0.15 F0 (8 beyond F0/5; P(N) there 16 / 32 / 0.2 = 2.5; 32 - 16 + 1
+    independent loops, every contact on one), its cell at half the I_a = 0.05 limit (a strain rate of 0.025 / T0); a
+    table row at I_a = 1e-4 that has run only its preparation; the other reference absent."""
+    m = len(lattice_state(n_side=4).ids)
+    load = dict(summary_row("00-load-p0.01", 0.01, 0.38), max_rate_over_limit=0.5, sim_time=181.2, steps=6.48e6)
+    write_sample(tmp_path / "special-n1400" / "t2RR-large", ContactLaw(mur_over_a=0.5, kr_over_kn_a2=1.0), Preparation(kind="type2", n=1400),
+                 [summary_row("prep-p0", 0.0, 0.36, branch="prep"), load],
+                 {"00-load-p0.01": lattice_state(n_side=4, fn=np.repeat([0.25, -0.15, 0.0, 0.0], m // 4))})
+    table = tmp_path / "first-compression.table"
+    table.write_text("description kind n mur_over_a kr_over_kn_a2 program i_a quench_time\n"
+                     "slow 'type2' 1400 0.5 1.0 'preparation' 0.0001 5000\n")
+    write_sample(tmp_path / "first-compression" / "slow", ContactLaw(mur_over_a=0.5, kr_over_kn_a2=1.0), Preparation(kind="type2", n=1400),
+                 [summary_row("prep-p0", 0.0, 0.36, branch="prep")], {}, loading=Loading(program="preparation", i_a=1e-4, quench_time=5000))
+    df = load_samples(tmp_path)
+    lines = report_compression_rate.table(df, table)
+    assert not malformed_table_rows("\n".join(lines))
+    rows = {tuple(c.strip() for c in line.split("|")[1:3]): [c.strip() for c in line.split("|")[3:-1]] for line in lines[2:]}
+    assert rows[("special-n1400", "t2RR-large")] == ["0.05", "2.50e-02", "181", "6.48", "0.3800", "4.000", "8 of 32", "2.5000", "1.0625", "1.000", "1.000"]
+    assert rows[("special-n1400", "t2RR-large-ld")][0].startswith("missing")
+    assert rows[("first-compression", "slow")][0].startswith("missing")
+    # the figure: none without a state at P* = 0.01, one with the reference's
+    assert report_compression_rate.figure(df[df.study == "first-compression"], tmp_path, table) is None
+    assert report_compression_rate.figure(df, tmp_path, table) == "force_pdf_first_compression.png"

@@ -32,3 +32,19 @@ def test_each_special_sample_starts_at_small_size(row):
     td.steps(2000)
     assert O.dt == pytest.approx(row.law.time_step(row.loading.dt_safety, preparation.R_MIN))
     assert sum(i.isReal for i in O.interactions) > 0
+
+
+def test_the_first_compression_rows_are_the_gels_sample_but_for_the_compressions_rate():
+    """first-compression.table reruns t2RR-large-ld's first compression from its gel (copied, `make first-compression`):
+    each row must have that sample's parameters (results/special-n1400/t2RR-large-ld/parameters.json) but for I_a,
+    quench_time and the program (preparation: up to P* = 0.01), or the copied gel is not its own."""
+    import json
+
+    from table import parameters
+
+    gel = json.loads((ROOT / "results" / "special-n1400" / "t2RR-large-ld" / "parameters.json").read_text())
+    for row in check_table(ROOT / "yade-scripts" / "tables" / "first-compression.table"):
+        mine = json.loads(json.dumps(parameters(row)))
+        differ = {(part, k) for part in ("law", "preparation", "loading") for k in mine[part] if mine[part][k] != gel[part].get(k)}
+        assert differ <= {("loading", "i_a"), ("loading", "quench_time"), ("loading", "program")}, (row.description, differ)
+        assert row.loading.program == "preparation" and row.loading.quench_time > 1000
