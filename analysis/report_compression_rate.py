@@ -12,6 +12,7 @@ N in units of F0, compression positive.
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import matplotlib
@@ -68,8 +69,18 @@ def table(every: pd.DataFrame, table_file: Path = TABLES / "first-compression.ta
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for study, sample, g in sample_rows(every, table_file):
         got = cells(g) if g is not None else None
-        lines.append(f"| {study} | {sample} | " + (" | ".join(got) if got else "missing (first compression not done)" + " |" * 10) + " |")
+        lines.append(f"| {study} | {sample} | " + (" | ".join(got) if got else f"missing ({under_way(g)})" + " |" * 10) + " |")
     return lines
+
+
+def under_way(g: pd.DataFrame | None) -> str:
+    """Where a sample without its first compression stands: not started, or its last pause's time and Phi
+    (progress.json)."""
+    progress = Path(g.folder.iloc[0]) / "progress.json" if g is not None else None
+    if progress is None or not progress.is_file():
+        return "first compression not started"
+    p = json.loads(progress.read_text())
+    return f"{p['stage']} under way: {p['sim_time']:.0f} T0 in, Phi = {p['phi']:.4f}, as of its last pause"
 
 
 def figure(every: pd.DataFrame, out: Path, table_file: Path = TABLES / "first-compression.table") -> str | None:
