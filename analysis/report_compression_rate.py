@@ -31,6 +31,10 @@ from table import check_table  # noqa: E402  (plain Python: the rows of a table;
 #: the samples whose first compression the table's rows repeat: (study, sample folder)
 REFERENCES = (("special-n1400", "t2RR-large"), ("special-n1400", "t2RR-large-ld"))
 
+#: the sample whose P = 0 state (prep-p0) the table's rows start from (t2RR-large's gel, equilibrated at P = 0 again
+#: with its own numerics)
+GEL = ("special-n1400", "t2RR-large-ld")
+
 #: the force beyond which a contact counts in the tail, in F0 (section V C's F0/5)
 TAIL = 0.2
 
@@ -84,7 +88,7 @@ def under_way(g: pd.DataFrame | None) -> str:
 
 
 def figure(every: pd.DataFrame, out: Path, table_file: Path = TABLES / "first-compression.table") -> str | None:
-    """P(N) at P = 0 (the gel they share: the first sample's prep-p0 state) and at P* = 0.01, one line per sample of
+    """P(N) at P = 0 (GEL's prep-p0 state, which the table's rows start from) and at P* = 0.01, one line per sample of
     sample_rows with that state, with I_a in its label; None (no figure) without any state at P* = 0.01."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharex=True, sharey=True)
     drawn = False
@@ -92,15 +96,15 @@ def figure(every: pd.DataFrame, out: Path, table_file: Path = TABLES / "first-co
     for study, sample, g in sample_rows(every, table_file):
         if g is None or (f := contact_forces(g, at_pressure(0.01))) is None or not len(f):
             continue
-        if not drawn and (f0 := contact_forces(g, gel)) is not None and len(f0):
-            force_pdf(axes[0], f0, f"{sample}'s gel")
+        if (study, sample) == GEL and (f0 := contact_forces(g, gel)) is not None and len(f0):
+            force_pdf(axes[0], f0, f"{sample}'s prep-p0")
         i_a = parameters(g.folder.iloc[0])["loading"]["i_a"]
         force_pdf(axes[1], f, f"{study}/{sample}, I_a = {i_a:g}")
         drawn = True
     if not drawn:
         plt.close(fig)
         return None
-    for ax, title in zip(axes, ("P = 0: the gel (the same for all)", "P* = 0.01, after the first compression")):
+    for ax, title in zip(axes, ("P = 0: the gel the table's rows start from", "P* = 0.01, after the first compression")):
         mark_tail_bounds(ax)
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("N / F0 (contacts, compression positive)")
