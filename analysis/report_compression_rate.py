@@ -78,11 +78,14 @@ def table(every: pd.DataFrame, table_file: Path = TABLES / "first-compression.ta
 
 
 def under_way(g: pd.DataFrame | None) -> str:
-    """Where a sample without its first compression stands: not started, or its last pause's time and Phi
-    (progress.json)."""
-    progress = Path(g.folder.iloc[0]) / "progress.json" if g is not None else None
-    if progress is None or not progress.is_file():
+    """Where a sample without its first compression stands: not started (no summary rows: a copied folder has no
+    parameters.json before its run, samples.load_samples), started with no pause saved yet, or its last pause's time
+    and Phi (progress.json)."""
+    if g is None:
         return "first compression not started"
+    progress = Path(g.folder.iloc[0]) / "progress.json"
+    if not progress.is_file():
+        return "first compression started, no pause saved yet"
     p = json.loads(progress.read_text())
     return f"{p['stage']} under way: {p['sim_time']:.0f} T0 in, Phi = {p['phi']:.4f}, as of its last pause"
 

@@ -639,8 +639,8 @@ def test_the_first_compressions_rate_table_counts_the_forces_beyond_f0_over_5_an
     assert not malformed_table_rows("\n".join(lines))
     rows = {tuple(c.strip() for c in line.split("|")[1:3]): [c.strip() for c in line.split("|")[3:-1]] for line in lines[2:]}
     assert rows[("special-n1400", "t2RR-large")] == ["0.05", "2.50e-02", "181", "6.48", "0.3800", "4.000", "8 of 32", "2.5000", "1.0625", "1.000", "1.000"]
-    assert rows[("special-n1400", "t2RR-large-ld")][0].startswith("missing")
-    assert rows[("first-compression", "slow")][0] == "missing (first compression not started)"
+    assert rows[("special-n1400", "t2RR-large-ld")][0] == "missing (first compression not started)"
+    assert rows[("first-compression", "slow")][0] == "missing (first compression started, no pause saved yet)"
     (tmp_path / "first-compression" / "slow" / "progress.json").write_text(json.dumps(dict(stage="00-load-p0.01", sim_time=100.2, phi=0.3712)))
     lines = report_compression_rate.table(df, table)
     assert lines[-1].startswith("| first-compression | slow | missing (00-load-p0.01 under way: 100 T0 in, Phi = 0.3712, as of its last pause) |")
