@@ -41,7 +41,7 @@
 #                    0.0001 and quench_time 5000 (no quench before the compression ends: 0.5 h); values
 #                    already run are skipped
 #   make first-compression  the large-RR gel's first compression (P* = 0 -> 0.01) at I_a = 1e-4 and at the default,
-#                    from t2RR-large-ld's gel (yade-scripts/tables/first-compression.table; some 4 h on one core);
+#                    from t2RR-large-ld's gel (yade-scripts/tables/first-compression.table; 56 and 25 min on one core);
 #                    its rows' folders get that gel's states and summary rows once, and rerunning resumes
 #
 # The YADE build lives in .yade/ of this clone; the verified source tarball and
