@@ -7,7 +7,7 @@ state) at a binding I_a and at the default one.  This section puts its rows besi
 it first (REFERENCES), one row each: its I_a (Eqs. 4-5), the cell's largest strain rate in the stage
 (max_rate_over_limit x I_a, in 1 / T0), the stage's simulated time and steps, Phi and z at P* = 0.01, its contacts
 with |N| > F0/5 (count and share), P(N) just beyond F0/5 and -F0/10 (report_statements.tail_density) and the contact
-graph's loops (report_statements.loop_shares), and a figure of their P(N) at P = 0 and P* = 0.01 (figure).  Forces
+graph's loops (report_statements.state_loops), and a figure of their P(N) at P = 0 and P* = 0.01 (figure).  Forces
 N in units of F0, compression positive.
 """
 from __future__ import annotations
@@ -24,7 +24,8 @@ import pandas as pd  # noqa: E402
 
 import plotting  # noqa: E402
 import report_structure as structure  # noqa: E402
-from report_statements import at_pressure, contact_forces, force_pdf, loop_shares, mark_tail_bounds, tail_density  # noqa: E402
+import state as state_file  # noqa: E402
+from report_statements import at_pressure, contact_forces, force_pdf, mark_tail_bounds, named, state_loops, tail_density  # noqa: E402
 from samples import TABLES, parameters  # noqa: E402
 from table import check_table  # noqa: E402  (plain Python: the rows of a table; samples puts yade-scripts/ on the path)
 
@@ -56,11 +57,11 @@ def cells(g: pd.DataFrame) -> list[str] | None:
     if r is None:
         return None
     i_a = parameters(r.folder)["loading"]["i_a"]
-    f = contact_forces(g, at_pressure(0.01))
-    loops = loop_shares(g, at_pressure(0.01), tail=TAIL)
-    if f is None or loops is None:
+    if not (path := structure.state_path(r)).is_file():
         forces = ["state file missing"] + [""] * 4
     else:
+        s = state_file.load(path)
+        f, loops = s.fn[s.contact], state_loops(s, tail=TAIL)
         beyond = int((np.abs(f) > TAIL).sum())
         forces = [f"{beyond} of {len(f)}", f"{tail_density(f):.4f}", f"{loops[0]:.4f}", f"{loops[1]:.3f}", f"{loops[2]:.3f}"]
     return [f"{i_a:g}", f"{r.max_rate_over_limit * i_a:.2e}", f"{r.sim_time:.0f}", f"{r.steps / 1e6:.2f}", f"{r.phi:.4f}", f"{r.z:.3f}", *forces]
@@ -95,11 +96,10 @@ def figure(every: pd.DataFrame, out: Path, table_file: Path = TABLES / "first-co
     sample_rows with that state, with I_a in its label; None (no figure) without any state at P* = 0.01."""
     fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharex=True, sharey=True)
     drawn = False
-    gel = lambda g: next((r for _, r in g.iterrows() if r.stage == "prep-p0"), None)  # noqa: E731
     for study, sample, g in sample_rows(every, table_file):
         if g is None or (f := contact_forces(g, at_pressure(0.01))) is None or not len(f):
             continue
-        if (study, sample) == GEL and (f0 := contact_forces(g, gel)) is not None and len(f0):
+        if (study, sample) == GEL and (f0 := contact_forces(g, named("prep-p0"))) is not None and len(f0):
             force_pdf(axes[0], f0, f"{sample}'s prep-p0")
         i_a = parameters(g.folder.iloc[0])["loading"]["i_a"]
         force_pdf(axes[1], f, f"{study}/{sample}, I_a = {i_a:g}")

@@ -87,6 +87,11 @@ def at_pressure(p: float, key: str = "p_star"):
     return lambda g: structure.stage_at(g, p, key=key)
 
 
+def named(stage: str):
+    """A pick for per_sample: the sample's row of that stage (prep-p0: its P = 0 state), None if it has none."""
+    return lambda g: next((r for _, r in g.iterrows() if r.stage == stage), None)
+
+
 def statement(text: str, section: str, paper: str, values: list[float], digits: int = 3, fmt: str | None = None) -> dict:
     """One row of the table: this work's per-sample values, as spread shows them."""
     return dict(statement=text, section=section, paper=paper, ours=spread(values, digits, fmt), samples=len(values))
@@ -295,7 +300,11 @@ def loop_shares(g: pd.DataFrame, stage_of, tail: float = 0.2) -> tuple[float, fl
     r = stage_of(g)
     if r is None or not (path := structure.state_path(r)).is_file():
         return None
-    s = state_file.load(path)
+    return state_loops(state_file.load(path), tail)
+
+
+def state_loops(s, tail: float = 0.2) -> tuple[float, float, float]:
+    """loop_shares' three numbers of the state s (a state.State)."""
     ids, n = s.ids[s.contact], len(s.radius)
     parts = connected_components(coo_matrix((np.ones(len(ids)), (ids[:, 0], ids[:, 1])), shape=(n, n)), directed=False)[0]
     loop = ~contacts.bridges(ids, n)
@@ -308,7 +317,7 @@ def loops(df: pd.DataFrame, n: int = PAPER_N) -> list[dict]:
     (the paper: as z -> 2 "the force network has a vanishing number of loops")."""
     large = large_rr_rows(df, n)
     out = []
-    for label, pick in (("P = 0", lambda g: next((r for _, r in g.iterrows() if r.stage == "prep-p0"), None)), ("P* = 0.01", at_pressure(0.01))):
+    for label, pick in (("P = 0", named("prep-p0")), ("P* = 0.01", at_pressure(0.01))):
         shares = [x for _, g in large.groupby("sample") if (x := loop_shares(g, pick)) is not None]
         out += [statement(f"independent loops of the contact graph per disk, type 2 with mu_R/a = 0.5, {label}", "V C",
                            "vanishing", [x[0] for x in shares], digits=4),
