@@ -25,6 +25,8 @@
 #                    revision before a plugin change), alternately on two checkpoints of t2RR-s1 (this
 #                    machine only): steps/s and whether they give the same bits (results/benchmark/builds.md)
 #   make bench-moduli  the elastic-moduli solve against N, 1400 to 11200 (results/benchmark/moduli.md)
+#   make bench-threads STATE=FILE  one against two OpenMP threads on a state file of the study (a stage's or a
+#                    pause's), alternated: steps/s printed (the README's t2RR-n5600-ld figures)
 #   make one-step    the report's "one pressure step against a numerical setting" (yade-scripts/one_step.py,
 #                    results/one-step/): loading steps of the default sample rerun from their
 #                    committed states with cell_mass 0.01 to 10 (two) and 0.01, 1 (Table IV's), one of
@@ -65,7 +67,7 @@ PROGRESS     := $(wildcard results/*/*/stages.json results/*/*/progress.json res
                 $(wildcard yade-scripts/tables/*.table)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report bench bench-stages bench-quench bench-builds bench-moduli one-step first-compression clean-build
+.PHONY: deps yade which-yade run test study report bench bench-stages bench-quench bench-builds bench-moduli bench-threads one-step first-compression clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -107,6 +109,12 @@ bench-quench: $(YADE)
 BUILD_CHECKPOINTS ?= results/series-n1400/t2RR-s1/checkpoints/16-load-p1.yade.gz results/series-n1400/t2RR-s1/checkpoints/40-unload-p0.1778.yade.gz
 bench-builds: $(YADE)
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/build_speed.py --against $(OTHER) $(BUILD_CHECKPOINTS)
+
+# one against two threads on a state of the study, printed (STATE= a state or pause file; the README measured the
+# pause of stage 07, STATE=results/large-n5600/t2RR-n5600-ld/pauses/07-load-p0.07499.npz, while it existed)
+STATE ?= results/large-n5600/t2RR-n5600-ld/states/06-load-p0.05623.npz
+bench-threads: $(YADE)
+	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/thread_speed.py $(STATE)
 
 # the moduli solve against N (plain Python, on a committed state): results/benchmark/moduli.md
 bench-moduli:
