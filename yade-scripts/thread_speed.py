@@ -16,34 +16,31 @@ import os
 import statistics
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+
+import benchmark  # noqa: E402
+import compression  # noqa: E402
+import restore  # noqa: E402
+from params import ContactLaw, Loading  # noqa: E402
+from study import ROOT  # noqa: E402
 
 WARM_UP = 2000
 
 
 def one_rate(path: Path, steps: int) -> None:
-    """In the subprocess: print 'RATE <steps/s>' of this process's thread count on STATE."""
-    from yade import O
-
-    import restore
-    from params import ContactLaw, Loading
-
+    """In the subprocess: print 'RATE <steps/s>' of this process's thread count on STATE, stepped as the study steps."""
     _, meta = restore.read(path)
     law = ContactLaw(**meta["law"])
     loading = Loading(**dict(meta["loading"], unload_from=tuple(meta["loading"].get("unload_from", ()))))
     restore.scene_from_state(path, law, loading)
-    O.run(WARM_UP, True)
-    t = time.time()
-    O.run(steps, True)
-    print(f"RATE {steps / (time.time() - t)}")
+    compression.advance(WARM_UP)
+    print(f"RATE {benchmark.rate(steps)[0]}")
 
 
 def measured(path: Path, threads: int, steps: int) -> float:
-    yade = Path(os.path.abspath(sys.argv[0])).parent.parent / ".yade" / "install" / "bin" / "yade"
-    out = subprocess.run([str(yade), "-n", f"-j{threads}", "-x", os.path.abspath(sys.argv[0]), str(path), "--steps", str(steps), "--one"],
+    out = subprocess.run([str(ROOT / ".yade" / "install" / "bin" / "yade"), "-n", f"-j{threads}", "-x", os.path.abspath(sys.argv[0]), str(path), "--steps", str(steps), "--one"],
                          capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
     for line in out.stdout.splitlines():
         if line.startswith("RATE "):
