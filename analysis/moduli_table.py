@@ -72,7 +72,8 @@ def update(folder) -> pd.DataFrame:
     law = law_of(folder)
     summary = pd.read_csv(folder / "summary.csv")
     cache = folder / "moduli.csv"
-    old = pd.read_csv(cache, dtype={"key": str}) if cache.is_file() else pd.DataFrame()
+    # round_trip: a cached number read back is the number written, so rewriting the cache leaves its old rows unchanged
+    old = pd.read_csv(cache, dtype={"key": str}, float_precision="round_trip") if cache.is_file() else pd.DataFrame()
     rows, changed = [], False
     for _, r in summary.iterrows():
         path = folder / "states" / f"{r.stage}.npz"

@@ -141,3 +141,33 @@ def test_a_floppy_loop_the_eliminations_miss_leaves_the_lattice_moduli_alone():
     ref = moduli.solve(b, n, cell)
     m_loop = moduli.solve(both, n + 3, cell)
     assert m_loop.bulk == pytest.approx(ref.bulk, rel=1e-6) and m_loop.shear == pytest.approx(ref.shear, rel=1e-6)
+
+
+def test_the_moduli_cache_keeps_its_rows_exactly_when_a_stage_is_added(tmp_path):
+    """moduli_table.update computes only the new stage's row and writes every earlier row back as it read it, to the
+    last digit: a cached number read back and written again is the same number (no churn in results/)."""
+    import json
+
+    import pandas as pd
+
+    import moduli_table
+    from synthetic import lattice_state, save
+
+    law = dict(cohesive=True, d0_over_a=0.001, e_n=0.015, kappa=1e5, kr_over_kn_a2=1e-4, kt_over_kn=1.0, mu=0.5, mur_over_a=0.005)
+    (tmp_path / "parameters.json").write_text(json.dumps(dict(law=law)))
+    (tmp_path / "states").mkdir()
+    rows = []
+    rng = np.random.default_rng(3)
+    for k, (stage, p) in enumerate((("00-load-p0.01", 0.01), ("01-load-p0.01334", 0.0133352143216332))):
+        s = lattice_state(n_side=6, spacing=0.97 + 0.01 * k, cell=[6.1, 6.1], fn=rng.uniform(0.5, 1.5, 72), ft=rng.uniform(-0.1, 0.1, 72))
+        save(s, tmp_path / "states" / f"{stage}.npz")
+        rows.append(dict(stage=stage, branch="load", pressure=p, p_star=p, p_over_kn=p / law["kappa"]))
+        pd.DataFrame(rows).to_csv(tmp_path / "summary.csv", index=False)
+        table = moduli_table.update(tmp_path)
+        text = (tmp_path / "moduli.csv").read_text().splitlines()
+        if k == 0:
+            first = text
+    assert len(table) == 2 and text[:2] == first  # the header and the first stage's row, unchanged
+    assert np.isfinite(table.phi).all() and table.phi.iloc[0] != table.phi.iloc[1]
+    cached = pd.read_csv(tmp_path / "moduli.csv", dtype={"key": str}, float_precision="round_trip")
+    assert cached.phi.tolist() == table.phi.tolist()  # what the report reads is what was computed
