@@ -1,12 +1,18 @@
 """Elastic moduli from the stiffness matrix (section II D 3) against exact results:
 a triangular lattice (affine response exact), straight chains (their compliances derived
-here from the contact springs, compared with Eq. 18), floppy modes and a mechanism."""
+here from the contact springs, compared with Eq. 18), floppy modes and a mechanism; and the cache of
+moduli_table, which must keep its numbers exactly."""
+import json
+
 import numpy as np
+import pandas as pd
 import pytest
 import scipy.sparse.linalg as spla
 
 import moduli
+import moduli_table
 import stiffness
+from synthetic import lattice_state, save
 
 
 def triangular_bonds(nx=6, ny=6, d=1.0, kn=1e5, kt=1e5, kr=0.0):
@@ -146,13 +152,6 @@ def test_a_floppy_loop_the_eliminations_miss_leaves_the_lattice_moduli_alone():
 def test_the_moduli_cache_keeps_its_rows_exactly_when_a_stage_is_added(tmp_path):
     """moduli_table.update computes only the new stage's row and writes every earlier row back as it read it, to the
     last digit: a cached number read back and written again is the same number (no churn in results/)."""
-    import json
-
-    import pandas as pd
-
-    import moduli_table
-    from synthetic import lattice_state, save
-
     law = dict(cohesive=True, d0_over_a=0.001, e_n=0.015, kappa=1e5, kr_over_kn_a2=1e-4, kt_over_kn=1.0, mu=0.5, mur_over_a=0.005)
     (tmp_path / "parameters.json").write_text(json.dumps(dict(law=law)))
     (tmp_path / "states").mkdir()
