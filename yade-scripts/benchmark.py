@@ -198,18 +198,25 @@ def check_and_export_shares(s: dict, loading: Loading) -> dict:
                 export_share_of_interval=exported / (interval * per_step), stage_s=stage_s, export_share_of_stage=exported / stage_s)
 
 
+def yade_subprocess(threads: int, *args, stderr=subprocess.DEVNULL) -> subprocess.Popen:
+    """The running script again, `yade -n -jT -x <script> ARGS` of the project's build with OMP_NUM_THREADS = T (fixed
+    when YADE starts), its output piped for read_rate (stderr=subprocess.PIPE: its errors too, for read_rate's message;
+    not with several subprocesses at once, whose logs could fill a pipe)."""
+    return subprocess.Popen([str(ROOT / ".yade" / "install" / "bin" / "yade"), "-n", f"-j{threads}", "-x", os.path.abspath(sys.argv[0]),
+                             *map(str, args)], stdout=subprocess.PIPE, stderr=stderr, text=True, env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
+
+
 def subprocess_rate(state: Path, threads: int, tiles: str, steps: int) -> subprocess.Popen:
-    return subprocess.Popen([str(ROOT / ".yade" / "install" / "bin" / "yade"), "-n", f"-j{threads}", "-x", os.path.abspath(sys.argv[0]), str(state),
-                             "--one", tiles, "--steps", str(steps)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True,
-                            env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
+    return yade_subprocess(threads, state, "--one", tiles, "--steps", steps)
 
 
 def read_rate(proc: subprocess.Popen) -> float:
-    out, _ = proc.communicate()
+    """The steps per second a subprocess printed ('RATE <steps/s>'); RuntimeError, with its errors if piped, if none."""
+    out, err = proc.communicate()
     for line in out.splitlines():
         if line.startswith("RATE "):
             return float(line.split()[1])
-    raise RuntimeError("a benchmark subprocess gave no rate")
+    raise RuntimeError("a benchmark subprocess gave no rate" + (f":\n{err[-2000:]}" if err else ""))
 
 
 def lammps(s: dict, steps: int, folder: Path) -> dict | None:

@@ -24,7 +24,6 @@ import benchmark  # noqa: E402
 import compression  # noqa: E402
 import restore  # noqa: E402
 from params import ContactLaw, Loading  # noqa: E402
-from study import ROOT  # noqa: E402
 
 WARM_UP = 2000
 
@@ -40,12 +39,10 @@ def one_rate(path: Path, steps: int) -> None:
 
 
 def measured(path: Path, threads: int, steps: int) -> float:
-    out = subprocess.run([str(ROOT / ".yade" / "install" / "bin" / "yade"), "-n", f"-j{threads}", "-x", os.path.abspath(sys.argv[0]), str(path), "--steps", str(steps), "--one"],
-                         capture_output=True, text=True, env=dict(os.environ, OMP_NUM_THREADS=str(threads)))
-    for line in out.stdout.splitlines():
-        if line.startswith("RATE "):
-            return float(line.split()[1])
-    raise SystemExit(f"error: the {threads}-thread run on {path} gave no rate:\n{out.stderr[-2000:]}")
+    try:
+        return benchmark.read_rate(benchmark.yade_subprocess(threads, path, "--steps", steps, "--one", stderr=subprocess.PIPE))
+    except RuntimeError as e:
+        raise SystemExit(f"error: the {threads}-thread run on {path}: {e}")
 
 
 def main(argv: list[str]) -> None:
