@@ -1,8 +1,10 @@
 """Parameter tables: good rows parse to the paper's parameters, bad rows are refused by line and column."""
 import pytest
 
-from params import ContactLaw, Preparation
-from table import TableError, check_table, rows_or_exit
+import json
+
+from params import ContactLaw, Loading, ParameterError, Preparation
+from table import Row, TableError, check_table, law_and_loading, parameters, rows_or_exit
 
 
 def write(tmp_path, text):
@@ -62,3 +64,21 @@ def test_an_entry_script_gets_its_row_by_line_and_the_whole_table_or_a_clear_exi
     p.write_text("description kind\na 'type2'\na 'type1'\n")
     with pytest.raises(SystemExit, match=r"study.table:3: description 'a' already used on line 2"):
         rows_or_exit(p, 2)  # a bad row elsewhere stops this row's job too
+
+
+def test_a_rows_parameters_read_back_from_json_give_its_law_and_loading_and_bad_ones_are_refused():
+    """What a state file's meta data holds (parameters, through JSON: tuples become lists) gives back the same
+    law and loading, with any Loading field replaced on demand."""
+    row = Row(ContactLaw(mur_over_a=0.05, kappa=1e4), Preparation(kind="type1", n=400),
+              Loading(program="reload", p_max=1.0, unload_from=(0.1, 0.3), tamp_fractions=(0.5, 0.25), i_a=0.01), "r")
+    meta = json.loads(json.dumps(dict(parameters(row), stage={"name": "01"})))
+    assert meta["loading"]["unload_from"] == [0.1, 0.3]
+    assert law_and_loading(meta) == (row.law, row.loading)
+    law, loading = law_and_loading(meta, cell_mass=0.01, i_a=0.05)
+    assert law == row.law and (loading.cell_mass, loading.i_a, loading.unload_from) == (0.01, 0.05, (0.1, 0.3))
+    with pytest.raises(ParameterError, match="no 'law' parameters"):
+        law_and_loading({"loading": meta["loading"]})
+    with pytest.raises(ParameterError, match="cell_response"):
+        law_and_loading(dict(meta, loading=dict(meta["loading"], cell_response=1.0)))  # a name Loading no longer has
+    with pytest.raises(ParameterError, match="i_a must be in"):
+        law_and_loading(meta, i_a=2.0)

@@ -66,9 +66,10 @@ import compression  # noqa: E402
 import export  # noqa: E402
 import measure  # noqa: E402
 import scene  # noqa: E402
-from params import ContactLaw, Loading  # noqa: E402
+from params import Loading  # noqa: E402
 from preparation import R_MIN  # noqa: E402
 from study import ROOT, git_revision, plugin_build, yade_version  # noqa: E402
+from table import law_and_loading  # noqa: E402
 
 DEFAULT_STATE = ROOT / "results" / "series-n1400" / "free-s1" / "states" / "00-load-p1e-05.npz"
 
@@ -113,8 +114,7 @@ def build(s: dict, law_kind: str) -> None:
     damping LOCAL_DAMPING ('plugin-damped'), the plugin scene with a loop that visits every interaction
     ('plugin-allpairs': InteractionLoop2D.skipFarPairs off) or YADE's linear law under
     YADE's InteractionLoop ('builtin')."""
-    law = ContactLaw(**s["meta"]["law"])
-    loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
+    law, loading = law_and_loading(s["meta"])
     O.reset()
     scene.periodic_cell(*s["cell"])
     if law_kind in ("plugin", "plugin-yadecell", "plugin-yadeloop", "plugin-stock", "plugin-damped", "plugin-allpairs"):
@@ -224,8 +224,7 @@ def lammps(s: dict, steps: int, folder: Path) -> dict | None:
     lmp = shutil.which("lmp") or shutil.which("lmp_serial")
     if lmp is None:
         return None
-    law = ContactLaw(**s["meta"]["law"])
-    loading = Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"})
+    law, loading = law_and_loading(s["meta"])
     dt = law.time_step(loading.dt_safety, R_MIN)
     folder.mkdir(parents=True, exist_ok=True)
     n = len(s["radius"])
@@ -354,7 +353,7 @@ def main(argv):
     if "engines" in parts:
         res["engines"] = engine_shares(s, a.steps)
     if "check" in parts:
-        res["check_export"] = check_and_export_shares(s, Loading(**{k: v for k, v in s["meta"]["loading"].items() if k != "unload_from"}))
+        res["check_export"] = check_and_export_shares(s, law_and_loading(s["meta"])[1])
     if "lammps" in parts:
         res["lammps"] = lammps(s, a.steps * 5, Path(a.out) / "lammps")
         if res["lammps"] and "error" not in res["lammps"]:  # and at 4 N and 8 N, as the sizes part

@@ -44,8 +44,9 @@ import compression  # noqa: E402
 import export  # noqa: E402
 import measure  # noqa: E402
 import restore  # noqa: E402
-from params import ContactLaw, Loading, ParameterError  # noqa: E402
+from params import ContactLaw, Loading  # noqa: E402
 from study import ROOT, append_row, git_revision, plugin_build, yade_version  # noqa: E402
+from table import law_and_loading  # noqa: E402
 
 TRACE_COLUMNS = ("t", "sigma1", "sigma2", "phi", "kinetic", "rate1", "rate2")
 
@@ -103,10 +104,9 @@ def settings(state: Path, assignment: str, held: str = "") -> tuple[dict, Contac
         except ValueError:
             sys.exit(f"error: --with {item}: {value!r} is no number")
     try:
-        law = ContactLaw(**meta["law"])
-        base = dict(meta["loading"], unload_from=tuple(meta["loading"].get("unload_from", ())), **fixed)
-        loadings = [(float(v), Loading(**dict(base, **{name: float(v)}))) for v in values.split(",")]
-    except (ValueError, TypeError, ParameterError) as e:
+        law, _ = law_and_loading(meta)
+        loadings = [(float(v), law_and_loading(meta, **fixed, **{name: float(v)})[1]) for v in values.split(",")]
+    except ValueError as e:  # a value that is no number, or a ParameterError
         sys.exit(f"error: --set {assignment} --with {held}: {e}")
     return meta, law, name, fixed, loadings
 

@@ -41,6 +41,18 @@ def parameters(row: Row) -> dict:
                 loading=dataclasses.asdict(row.loading))
 
 
+def law_and_loading(p: dict, **loading) -> tuple[ContactLaw, Loading]:
+    """The contact law and the loading of parameters `p` as `parameters` gives them and JSON gives them back (a
+    parameters.json, a state file's meta data), with the Loading fields in `loading` replaced; ParameterError if `p`
+    carries none, or carries a name or value these classes refuse."""
+    try:
+        return ContactLaw(**p["law"]), Loading(**{**p["loading"], **loading})
+    except KeyError as e:
+        raise ParameterError(f"no {e.args[0]!r} parameters in {sorted(p)}") from None
+    except TypeError as e:  # a name the dataclass does not have
+        raise ParameterError(str(e)) from None
+
+
 def newer_parameters(theirs: dict, mine: dict, row: Row) -> list[str] | None:
     """Compare a folder's parameters.json with this row's parameters.
 

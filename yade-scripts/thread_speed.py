@@ -23,7 +23,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
 import benchmark  # noqa: E402
 import compression  # noqa: E402
 import restore  # noqa: E402
-from params import ContactLaw, Loading  # noqa: E402
+from table import law_and_loading  # noqa: E402
 
 WARM_UP = 2000
 
@@ -31,8 +31,7 @@ WARM_UP = 2000
 def one_rate(path: Path, steps: int) -> None:
     """In the subprocess: print 'RATE <steps/s>' of this process's thread count on STATE, stepped as the study steps."""
     _, meta = restore.read(path)
-    law = ContactLaw(**meta["law"])
-    loading = Loading(**dict(meta["loading"], unload_from=tuple(meta["loading"].get("unload_from", ()))))
+    law, loading = law_and_loading(meta)
     restore.scene_from_state(path, law, loading)
     compression.advance(WARM_UP)
     print(f"RATE {benchmark.rate(steps)[0]}")
