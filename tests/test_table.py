@@ -1,7 +1,7 @@
 """Parameter tables: good rows parse to the paper's parameters, bad rows are refused by line and column."""
-import pytest
-
 import json
+
+import pytest
 
 from params import ContactLaw, Loading, ParameterError, Preparation
 from table import Row, TableError, check_table, law_and_loading, parameters, rows_or_exit
