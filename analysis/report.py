@@ -827,6 +827,7 @@ def physics_sections(every: pd.DataFrame, df: pd.DataFrame, out: Path, all_studi
               *elastic.summary(tabs, df), "", *elastic.paper_checks(tabs, df, paper), ""]
     blob = elastic.figure_blob_moduli(tabs, df, geo, out)
     parts += ["### Bulk modulus against blob size (section V B 6: B ~ xi^-3)", "",
+              "The states with a fractal range (section \"Geometry\"): xi from the fit of I(k), B from the stiffness matrix.", "",
               f"![B against xi]({blob})" if blob else "missing (no state with both a blob size and a modulus yet)", "",
               "### Force increments of a pressure step (Fig. 24)", "", *elastic.pictures_increments(df, out), ""]
     eq7 = elastic.figure_eq7(tabs, df, out)

@@ -17,6 +17,7 @@ import moduli  # noqa: E402
 import moduli_table  # noqa: E402
 import network  # noqa: E402
 import plotting  # noqa: E402
+import report_geometry as geometry  # noqa: E402
 import state as state_file  # noqa: E402
 import stiffness  # noqa: E402
 from report_numerics import mean_pm  # noqa: E402
@@ -332,11 +333,11 @@ def figure_blob_moduli(tabs: dict, df: pd.DataFrame, geometry_rows: pd.DataFrame
     """B against the blob size xi (section V B 6: B ~ xi^-3)."""
     if geometry_rows is None or geometry_rows.empty:
         return None
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, ax = plt.subplots(figsize=(7.5, 4))
     every = []
     for sample, t in tabs.items():
         t = t[np.isclose(t.kr_over_kn_a2, law_kr_of(df, sample)) & t.bulk.notna()].set_index("stage")
-        g = geometry_rows[(geometry_rows["sample"] == sample) & geometry_rows.xi.notna()]
+        g = geometry.with_fractal_range(geometry_rows[geometry_rows["sample"] == sample])
         pts = [(r.xi, t.loc[r.stage, "bulk"]) for _, r in g.iterrows() if r.stage in t.index]
         if pts:
             ax.loglog(*zip(*pts), "o", ms=4, label=sample)
@@ -349,5 +350,5 @@ def figure_blob_moduli(tabs: dict, df: pd.DataFrame, geometry_rows: pd.DataFrame
     ax.loglog(x, np.exp(bulk.mean()) * (x / np.exp(xi.mean())) ** -3, "k:", lw=1, label="slope -3 through the data's centre")
     ax.set_xlabel("xi [a]")
     ax.set_ylabel("B / K_N")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1))
     return plotting.save(fig, out / "bulk_vs_xi.png")

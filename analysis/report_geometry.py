@@ -66,6 +66,13 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     return plotting.save(fig, out / "scattering.png")
 
 
+def with_fractal_range(g: pd.DataFrame) -> pd.DataFrame:
+    """The rows of g (measure's) whose I(k) shows a fractal range, the only ones whose xi is a blob size: the fit
+    (scattering.of_state) can pass where the slope between 2 pi / xi and 2 pi / a then fails (a dense state's xi far
+    below a grid spacing), and such a row keeps its fit's xi beside the note that says why."""
+    return g[(g.note == "") & g.xi.notna()]
+
+
 def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
     """xi' against P* (Fig. 16) and xi against Phi (Eq. 12)."""
     if g.empty:
@@ -74,8 +81,8 @@ def figure_blob(g: pd.DataFrame, out: Path) -> str | None:
     for k, (sample, h) in enumerate(g.groupby("sample")):
         pos = h[h.p_star > 0]
         line, = axes[0].semilogx(pos.p_star, pos.xi_prime, "o-", ms=4, color=plt.cm.tab20(k % 20), label=sample)
-        ok = h.xi.notna()
-        axes[1].loglog(h.phi[ok], h.xi[ok], "s", ms=4, color=line.get_color())
+        ok = with_fractal_range(h)
+        axes[1].loglog(ok.phi, ok.xi, "s", ms=4, color=line.get_color())
         axes[1].loglog(h.phi, h.xi_prime, "o", ms=4, mfc="none", color=line.get_color())
     axes[0].set_xlabel("P*")
     axes[0].set_ylabel("xi' (pores' mass-averaged radius of gyration) [a]")
@@ -133,7 +140,7 @@ def summary(g: pd.DataFrame, paper) -> list[str]:
             if h.empty:
                 lines.append(f"| {mur:g} | {p:g} | 0 | missing | | | | | | {ref('d_F', f'{case} P*={p:g}')} | {ref('xi', f'{case} P*={p:g}')} |")
                 continue
-            ok = h[h.note == ""]
+            ok = with_fractal_range(h)
             lines.append(f"| {mur:g} | {p:g} | {len(h)} | {cell(h.phi, 3)} | {len(ok)} | {cell(ok.d_f_slope, 2)} | {cell(ok.d_f_fit, 2)} | "
                          f"{cell(ok.xi, 1)} | {cell(h.xi_prime, 2)} | {ref('d_F', f'{case} P*={p:g}')} | {ref('xi', f'{case} P*={p:g}')} |")
     return lines

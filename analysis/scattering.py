@@ -110,7 +110,9 @@ def box_counting(chi: np.ndarray, sizes) -> float:
 
 
 def of_state(state, spacing: float = 0.05, grain: float = 1.0) -> dict:
-    """I(k) of a state, the crossover fit, and d_F from the slope between 2 pi / xi and 2 pi / grain."""
+    """I(k) of a state, the crossover fit, and d_F from the slope between 2 pi / xi and 2 pi / grain; where there is no
+    fractal range (the fit fails or leaves it out of bounds, or the range holds fewer than three k bins), "error" says
+    why and the fit's values are left out."""
     chi = indicator(state.pos, state.radius, state.cell, spacing)
     k, i, n = intensity(chi, state.cell)
     out = dict(k=k, i=i, n=n)
@@ -119,8 +121,7 @@ def of_state(state, spacing: float = 0.05, grain: float = 1.0) -> dict:
         fit = fit_crossover(k, i, k_hi)
         if not (0.5 < fit["d_f"] < 2.5 and fit["xi"] < 0.5 * min(state.cell)):
             raise ValueError(f"no fractal range (fit: d_F = {fit['d_f']:.2f}, xi = {fit['xi']:.3g} a)")
-        out.update(fit)
-        out["d_f_slope"] = slope(k, i, 2 * np.pi / fit["xi"], k_hi)
+        out.update(fit, d_f_slope=slope(k, i, 2 * np.pi / fit["xi"], k_hi))
     except (RuntimeError, ValueError) as e:
         out["error"] = str(e)
     return out

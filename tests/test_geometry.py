@@ -88,6 +88,17 @@ def test_a_homogeneous_fluid_scatters_flat_at_small_k_and_the_grid_does_not_matt
     assert np.allclose(i2[: used.sum()], i1[used], rtol=0.05)
 
 
+def test_a_crossover_fit_below_the_grain_gives_no_fractal_range_and_no_xi(monkeypatch):
+    """Dense states can fit I(k) with xi far below a grid spacing (t2RR-s5 at P* = 5.6: xi = 3e-11 a) and 0.5 < d_F
+    < 2.5: there is then no k between 2 pi / xi and 2 pi / a to measure d_F on, and that xi is no blob size."""
+    f = fluid.hard_disk_fluid(300, 0.36, np.random.default_rng(5))
+    s = State(dict(pos=np.asarray(f.positions, float), radius=np.asarray(f.radii, float), cell=np.asarray(f.box, float)), {})
+    monkeypatch.setattr(scattering, "fit_crossover", lambda k, i, k_hi: dict(i0=1.0, xi=3e-11, d_f=1.5, xi_err=0.0, d_f_err=0.0))
+    out = scattering.of_state(s)
+    assert "fewer than three k bins" in out["error"]
+    assert not {"xi", "d_f", "d_f_slope"} & set(out)
+
+
 def test_pores_are_closed_at_contacts_and_narrow_gaps_and_their_radii_of_gyration_exact():
     # a ring of 16 disks with gaps of 0.15 a around a central void, in a cell that leaves an outer void
     n, r, gap = 16, 0.5, 0.15
