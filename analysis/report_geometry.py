@@ -67,9 +67,8 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
 
 
 def with_fractal_range(g: pd.DataFrame) -> pd.DataFrame:
-    """The rows of g (measure's) whose I(k) shows a fractal range, the only ones whose xi is a blob size: the fit
-    (scattering.of_state) can pass where the slope between 2 pi / xi and 2 pi / a then fails (a dense state's xi far
-    below a grid spacing), and such a row keeps its fit's xi beside the note that says why."""
+    """The rows of g (measure's) whose I(k) shows a fractal range (no note from scattering.of_state), the only ones
+    whose xi is a blob size."""
     return g[(g.note == "") & g.xi.notna()]
 
 
