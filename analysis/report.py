@@ -716,7 +716,7 @@ def glance_table_iv(iv: list[dict]) -> list[str]:
 def glance_geometry(geo: pd.DataFrame) -> list[str]:
     """The glance's rows of section IV: d_F of the type 2 samples of the main series at N = 1400 (geometry.measure's
     states with a fractal range), where the paper gives it."""
-    main = geo[(geo.kind == "type2") & geo.main_prep & (geo.n == PAPER_N) & (geo.note == "")] if len(geo) else geo
+    main = geometry.with_fractal_range(geo[(geo.kind == "type2") & geo.main_prep & (geo.n == PAPER_N)]) if len(geo) else geo
     lines = []
     for mur, p in ((0.005, 0.0), (0.005, 0.01), (0.0, 0.0)):
         case = f"type 2 {'RR' if mur else 'noRR'} P*={p:g}"
