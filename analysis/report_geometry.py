@@ -38,7 +38,8 @@ def measure(df: pd.DataFrame) -> pd.DataFrame:
 
 def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     """I(k) at the pressures of Fig. 15, averaged over the type 2 samples with RR of each size that have
-    them (each sample's I(k) interpolated, in log-log, on the k bins of the first: their cells differ);
+    them (each sample's I(k) interpolated, in log-log, on the k bins of the first: their cells differ; bins of I = 0, which
+    only small test cells have, left out of the interpolation);
     the paper's N = 1400 solid, other sizes dashed.  Only the main series (mu_R/a = 0.005, its preparation), as the paper."""
     g = g[(g.kind == "type2") & (g.mur_over_a == 0.005) & g.main_prep]
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
@@ -50,7 +51,7 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
             if sel.empty:
                 continue
             k = sel.k.iloc[0]
-            curves = [np.exp(np.interp(np.log(k), np.log(kk), np.log(i))) for kk, i in zip(sel.k, sel.i)]
+            curves = [np.exp(np.interp(np.log(k), np.log(kk[i > 0]), np.log(i[i > 0]))) for kk, i in zip(sel.k, sel.i)]
             ax.loglog(k, np.mean(curves, axis=0), "o-" if n == PAPER_N else "s--", ms=3, color=colours[p], lw=1,
                       label=f"P* = {p:g}, N = {n} ({len(curves)} sample(s))")
             drawn = True

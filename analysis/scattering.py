@@ -83,8 +83,10 @@ def slope(k, i, k_lo: float, k_hi: float) -> float:
     return float(-np.polyfit(np.log(k[sel]), np.log(i[sel]), 1)[0])
 
 
-def fisher_burford(k, i0, xi, d_f):
-    return i0 * (1 + (k * xi / (2 * np.pi)) ** 2) ** (-d_f / 2)
+def log_fisher_burford(k, log_i0, log_xi, d_f):
+    """log I of the Fisher-Burford form, log I0 - (d_F / 2) log[1 + (k xi / (2 pi))^2], written in logs so that it
+    stays finite for any trial (xi, d_F) of a fit, where I itself would underflow to 0."""
+    return log_i0 - 0.5 * d_f * np.log1p((k * np.exp(log_xi) / (2 * np.pi)) ** 2)
 
 
 def fit_crossover(k, i, k_hi: float, guess_xi: float = 5.0) -> dict:
@@ -92,8 +94,8 @@ def fit_crossover(k, i, k_hi: float, guess_xi: float = 5.0) -> dict:
     sel = (k <= k_hi) & (i > 0)
     if sel.sum() < 4:
         raise ValueError("fewer than four k bins with intensity below the grain scale")
-    popt, pcov = curve_fit(lambda q, li0, lxi, d: np.log(fisher_burford(q, np.exp(li0), np.exp(lxi), d)), k[sel], np.log(i[sel]),
-                           p0=(np.log(i[sel][0]), np.log(guess_xi), 1.5), maxfev=20000)
+    popt, pcov = curve_fit(log_fisher_burford, k[sel], np.log(i[sel]), p0=(np.log(i[sel][0]), np.log(guess_xi), 1.5),
+                           maxfev=20000)
     err = np.sqrt(np.diag(pcov))
     return dict(i0=float(np.exp(popt[0])), xi=float(np.exp(popt[1])), d_f=float(popt[2]), xi_err=float(np.exp(popt[1]) * err[1]),
                 d_f_err=float(err[2]))

@@ -88,6 +88,17 @@ def test_a_homogeneous_fluid_scatters_flat_at_small_k_and_the_grid_does_not_matt
     assert np.allclose(i2[: used.sum()], i1[used], rtol=0.05)
 
 
+@pytest.mark.parametrize("xi, d_f", [(12.0, 1.52), (40.0, 2.3), (80.0, 1.9)])
+def test_the_crossover_fit_gives_back_the_xi_and_d_f_of_a_fisher_burford_intensity(xi, d_f):
+    """I(k) = I0 [1 + (k xi / (2 pi))^2]^(-d_F / 2) on 30 log-spaced k from 2 pi / (200 a) to 2 pi / a, with 5 %
+    log-normal noise: the fit finds xi and d_F back within three of its standard errors, 5 % and 0.03."""
+    k = np.logspace(np.log10(2 * np.pi / 200), np.log10(2 * np.pi), 30)
+    i = 3.0 * (1 + (k * xi / (2 * np.pi)) ** 2) ** (-d_f / 2) * np.exp(0.05 * np.random.default_rng(1).standard_normal(30))
+    fit = scattering.fit_crossover(k, i, 2 * np.pi)
+    assert abs(fit["xi"] - xi) < min(3 * fit["xi_err"], 0.05 * xi)
+    assert abs(fit["d_f"] - d_f) < min(3 * fit["d_f_err"], 0.03)
+
+
 def test_a_crossover_fit_below_the_grain_gives_no_fractal_range_and_no_xi(monkeypatch):
     """Dense states can fit I(k) with xi far below a grid spacing (t2RR-s5 at P* = 5.6: xi = 3e-11 a) and 0.5 < d_F
     < 2.5: there is then no k between 2 pi / xi and 2 pi / a to measure d_F on, and that xi is no blob size."""
