@@ -1,6 +1,7 @@
 """The report's section on geometry (section IV, Figs. 15-16, Eq. 12): I(k), d_F, xi and xi' per state."""
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import matplotlib
@@ -40,19 +41,23 @@ def figure_intensity(g: pd.DataFrame, out: Path) -> str | None:
     """I(k) at the pressures of Fig. 15, averaged over the type 2 samples with RR of each size that have
     them (each sample's I(k) interpolated, in log-log, on the k bins of the first: their cells differ; bins of I = 0, which
     only small test cells have, left out of the interpolation);
-    the paper's N = 1400 solid, other sizes dashed.  Only the main series (mu_R/a = 0.005, its preparation), as the paper."""
+    the paper's N = 1400 solid with circles, each other size a line style and marker of its own.  Only the main series
+    (mu_R/a = 0.005, its preparation), as the paper."""
     g = g[(g.kind == "type2") & (g.mur_over_a == 0.005) & g.main_prep]
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     drawn = False
     colours = dict(zip(FIG15_PRESSURES, ("tab:blue", "tab:orange", "tab:green", "tab:red")))
-    for n in sorted(set(g.n), key=lambda n: (n != PAPER_N, n)):
+    sizes = sorted(set(g.n), key=lambda n: (n != PAPER_N, n))
+    others = itertools.cycle(("s--", "^:", "D-."))
+    styles = {n: "o-" if n == PAPER_N else next(others) for n in sizes}
+    for n in sizes:
         for p in FIG15_PRESSURES:
             sel = at_pressure(g[g.n == n], p)
             if sel.empty:
                 continue
             k = sel.k.iloc[0]
             curves = [np.exp(np.interp(np.log(k), np.log(kk[i > 0]), np.log(i[i > 0]))) for kk, i in zip(sel.k, sel.i)]
-            ax.loglog(k, np.mean(curves, axis=0), "o-" if n == PAPER_N else "s--", ms=3, color=colours[p], lw=1,
+            ax.loglog(k, np.mean(curves, axis=0), styles[n], ms=3, color=colours[p], lw=1,
                       label=f"P* = {p:g}, N = {n} ({len(curves)} sample(s))")
             drawn = True
     if not drawn:
