@@ -10,7 +10,10 @@
 #                    as many jobs as cores), into results/<table name>/<description>/;
 #                    the table is checked first, and rerunning resumes each row
 #   make report      results/report/report.md (+ PNGs, + report-stages.md, each sample's stages) from whatever runs results/ holds
-#   make bench       speed figures (results/benchmark/benchmark.md): plugin against YADE's linear
+#   make bench-engine  CohPowderEngine2D against the engines on YADE's containers and LAMMPS (installed if missing),
+#                    N = 1400 / 5600 / 11200, 1 and 2 threads, and its profile (results/benchmark/engine.md)
+#   make bench       bench-engine, then the speed figures of the engines on YADE's containers
+#                    (results/benchmark/benchmark.md): plugin against YADE's linear
 #                    law, the plugin's engines against YADE's stock ones, N = 1400 / 5600 / 11200,
 #                    threads, side-by-side runs, LAMMPS if installed
 #                    (apt-get install lammps); needs the cohesionless state of the free-s1 sample
@@ -67,7 +70,7 @@ PROGRESS     := $(wildcard results/*/*/stages.json results/*/*/progress.json res
                 $(wildcard yade-scripts/tables/*.table)
 ANALYSIS     := $(wildcard analysis/*.py) analysis/paper_values.csv
 
-.PHONY: deps yade which-yade run test study report bench bench-stages bench-quench bench-builds bench-moduli bench-threads one-step first-compression clean-build
+.PHONY: deps yade which-yade run test study report bench bench-engine bench-stages bench-quench bench-builds bench-moduli bench-threads one-step first-compression clean-build
 
 deps: $(STAMP)
 $(STAMP): custom-law-cpp/install-deps.sh
@@ -90,8 +93,14 @@ study: $(YADE)
 	@mkdir -p $(STUDY)
 	$(YADE_BATCH) --job-threads=1 --log '$(STUDY)/@.log' $(TABLE) yade-scripts/run_sample.py
 
-bench: $(YADE)
+bench: $(YADE) bench-engine
 	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/benchmark.py
+
+# CohPowderEngine2D against the engines on YADE's containers and LAMMPS (installed if missing): results/benchmark/engine.md
+bench-engine: $(YADE)
+	@command -v lmp >/dev/null || { echo "installing Debian's lammps for the benchmark" >&2; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends lammps >&2; }
+	OMP_NUM_THREADS=1 $(YADE) -n -j1 -x yade-scripts/engine_speed.py
 
 # stages of t2RR-s1 (line 6 of the table): the Table IV step, dense loading steps, an unloading step
 bench-stages: $(YADE)

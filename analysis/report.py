@@ -39,6 +39,7 @@ import plotting  # noqa: E402
 import report_cases as cases  # noqa: E402
 import report_compression_rate as compression_rate  # noqa: E402
 import report_elastic as elastic  # noqa: E402
+import report_engine as engine  # noqa: E402
 import report_geometry as geometry  # noqa: E402
 import report_numerics as numerics  # noqa: E402
 import report_statements as statements  # noqa: E402
@@ -896,6 +897,7 @@ def write(results: Path, out: Path) -> Path:
             parts += physics_sections(df, pooled, out, every, results, ii, fits, eq8, iv, geo, tabs)
         parts += ["## Error against run time (issue 6)", "", *numerics.error_vs_time(every, out), "",
                   "## Steps to equilibrium against N (issue 6)", "", *numerics.steps_against_n(every), "",
+                  "## A cycle on CohPowderEngine2D against the main series (docs/engines.md)", "", *engine.section(df), "",
                   "## Consolidation against N (Fig. 5)", "",
                   f"![Phi by N]({fig5})" if (fig5 := cases.figure_against_n(every, eq11_of("mu_R/a=0.005"), out)) else "missing (no type 2 sample with RR yet)", "",
                   "## Strain jumps against N (section VI)", "", *numerics.strain_jumps(every, eq11_of("mu_R/a=0.005"), out), "",

@@ -1,4 +1,5 @@
 #include "CohPowder.hpp"
+#include "CohPowderEngine2D.hpp"
 #include "CohPowderLaw.hpp"
 #include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
@@ -44,37 +45,35 @@ void CohPowderMat::postLoad(CohPowderMat&)
 
 // ---------------------------------------------------------------- Ip2
 
+cohpowder::MaterialValues CohPowderMat::values() const { return { kn, kt, mu, f0, d0, eN, kr, muR, zetaT, zetaR }; }
+
 void Ip2_CohPowderMat_CohPowderMat_CohPowderPhys::go(const shared_ptr<Material>& m1, const shared_ptr<Material>& m2, const shared_ptr<Interaction>& I)
 {
 	if (I->phys) return;
-	const auto& a    = static_cast<const CohPowderMat&>(*m1);
-	const auto& b    = static_cast<const CohPowderMat&>(*m2);
-	auto        mean = [](Real x, Real y) { return (x + y) / 2; };
-	auto        phys = shared_ptr<CohPowderPhys>(new CohPowderPhys);
-
-	phys->kn                     = mean(a.kn, b.kn);
-	phys->ks                     = mean(a.kt, b.kt);
-	phys->tangensOfFrictionAngle = mean(a.mu, b.mu);
-	phys->f0                     = mean(a.f0, b.f0);
-	phys->d0                     = mean(a.d0, b.d0);
-	phys->muR                    = mean(a.muR, b.muR);
-	phys->kr                     = phys->muR > 0 ? mean(a.kr, b.kr) : 0;
-	if (phys->kr == 0) phys->muR = 0;
-
-	const Real mass1       = Body::byId(I->getId1(), scene)->state->mass;
-	const Real mass2       = Body::byId(I->getId2(), scene)->state->mass;
-	const Real reducedMass = mass1 * mass2 / (mass1 + mass2);
-	phys->cn               = cohpowder::dampingCoefficient(mean(a.eN, b.eN), reducedMass, phys->kn);
-	const Real zetaT       = mean(a.zetaT, b.zetaT), zetaR = mean(a.zetaR, b.zetaR);
-	phys->ct               = zetaT > 0 ? cohpowder::viscousCoefficient(zetaT, reducedMass / 3, phys->ks) : 0;
-	const Real krScale = phys->kr > 0 ? phys->kr : mean(a.kr, b.kr); // the rolling viscosity's stiffness scale (no spring without RR)
-	if (zetaR > 0 && krScale > 0) {
-		const Real inertia1 = Body::byId(I->getId1(), scene)->state->inertia[2];
-		const Real inertia2 = Body::byId(I->getId2(), scene)->state->inertia[2];
-		phys->cr            = cohpowder::viscousCoefficient(zetaR, inertia1 * inertia2 / (inertia1 + inertia2), krScale);
-	}
+	const State& s1   = *Body::byId(I->getId1(), scene)->state;
+	const State& s2   = *Body::byId(I->getId2(), scene)->state;
+	const auto   c    = cohpowder::pairConstants(
+                static_cast<const CohPowderMat&>(*m1).values(), static_cast<const CohPowderMat&>(*m2).values(), s1.mass, s2.mass, s1.inertia[2], s2.inertia[2]);
+	auto phys = shared_ptr<CohPowderPhys>(new CohPowderPhys);
+	phys->setConstants(c);
 	I->phys = phys;
 }
+
+void CohPowderPhys::setConstants(const cohpowder::PairConstants& c)
+{
+	kn                     = c.kn;
+	ks                     = c.kt;
+	tangensOfFrictionAngle = c.mu;
+	f0                     = c.f0;
+	d0                     = c.d0;
+	cn                     = c.cn;
+	ct                     = c.ct;
+	cr                     = c.cr;
+	kr                     = c.kr;
+	muR                    = c.muR;
+}
+
+cohpowder::PairConstants CohPowderPhys::constants() const { return { kn, ks, tangensOfFrictionAngle, f0, d0, cn, ct, cr, kr, muR }; }
 
 // ---------------------------------------------------------------- Law2
 
@@ -100,55 +99,43 @@ void Law2_ScGeom_CohPowderPhys_Planar::Load::addTo(ForceContainer& forces, Body:
 bool Law2_ScGeom_CohPowderPhys_Planar::apply(
         const ScGeom& geom, CohPowderPhys& phys, const Interaction& I, const Vector3r& v1, const Vector3r& v2, Real w1, Real w2, Load& load)
 {
-	const Real h       = -geom.penetrationDepth;
-	const bool contact = h < 0;
-	if (!contact && !(h < phys.d0 && phys.f0 > 0)) return false; // out of range: erase (Ig2 keeps real interactions otherwise)
-
+	const Real      h = -geom.penetrationDepth;
 	const Vector3r& n = geom.normal;
 	const Vector3r  t(-n[1], n[0], 0); // e_z x n
-
-	Real hDot = 0;
-	if (contact && phys.cn > 0) {
-		Vector3r dv = v2 - v1; // velocities at t - dt/2 (leapfrog)
+	Real            u = 0;             // the relative normal velocity at t - dt/2 (leapfrog), which only the dashpot reads
+	if (h < 0 && phys.cn > 0) {
+		Vector3r dv = v2 - v1;
 		if (scene->isPeriodic) dv += scene->cell->intrShiftVel(I.cellDist);
-		const Real u = n.dot(dv);
-		hDot         = phys.isContact ? cohpowder::gapRateAtStep(u, phys.gapRate) : u;
-		phys.gapRate = u;
+		u = n.dot(dv);
 	}
-	const cohpowder::NormalForce fN = cohpowder::normalForce(h, hDot, phys.kn, phys.f0, phys.d0, phys.cn);
-
-	cohpowder::SpringSlider tang, roll;
-	Real                    ftViscous = 0, rollingViscous = 0;
-	if (contact) {
-		const Real dut    = geom.shearIncrement().dot(t);
-		const Real dtheta = (w2 - w1) * scene->dt;
-		tang              = cohpowder::tangentialForce(phys.ft, phys.ks, dut, phys.tangensOfFrictionAngle, fN.elastic);
-		if (phys.kr > 0) roll = cohpowder::rollingMoment(phys.rollingMoment, phys.kr, dtheta, phys.muR, fN.elastic);
-		ftViscous      = -phys.ct * dut / scene->dt;
-		rollingViscous = -phys.cr * dtheta / scene->dt;
-	}
-
-	phys.gap           = h;
-	phys.isContact     = contact;
-	phys.fnElastic     = fN.elastic;
-	phys.fnAdhesive    = fN.adhesive;
-	phys.fnViscous     = fN.viscous;
-	phys.fn            = fN.total();
-	phys.ft            = tang.value;
-	phys.isSliding     = tang.yielded;
-	phys.rollingMoment = roll.value;
-	phys.isRolling     = roll.yielded;
-	phys.ftViscous     = ftViscous;
-	phys.rollingViscous = rollingViscous;
-	const Real tTotal  = phys.ft + ftViscous, gTotal = phys.rollingMoment + rollingViscous;
-	phys.normalForce   = phys.fn * n;
-	phys.shearForce    = tTotal * t;
-
-	const Real arm1 = geom.radius1 + h / 2, arm2 = geom.radius2 + h / 2;
-	load.force      = phys.normalForce + phys.shearForce; // on body 2
-	load.torque1    = -arm1 * tTotal - gTotal;
-	load.torque2    = -arm2 * tTotal + gTotal;
+	cohpowder::PairMemory mem { phys.ft, phys.rollingMoment, phys.gapRate, phys.isContact };
+	cohpowder::PairLoad   out;
+	if (!cohpowder::pairStep(phys.constants(), h, u, geom.shearIncrement().dot(t), (w2 - w1) * scene->dt, scene->dt, geom.radius1, geom.radius2, mem, out))
+		return false; // out of range: erase (Ig2 keeps real interactions otherwise)
+	phys.setState(h, mem, out);
+	phys.normalForce = phys.fn * n;
+	phys.shearForce  = out.tangentialTotal() * t;
+	load.force       = phys.normalForce + phys.shearForce; // on body 2
+	load.torque1     = out.torque1;
+	load.torque2     = out.torque2;
 	return true;
+}
+
+void CohPowderPhys::setState(Real h, const cohpowder::PairMemory& mem, const cohpowder::PairLoad& out)
+{
+	gap            = h;
+	isContact      = mem.contact;
+	gapRate        = mem.gapRate;
+	fnElastic      = out.fN.elastic;
+	fnAdhesive     = out.fN.adhesive;
+	fnViscous      = out.fN.viscous;
+	fn             = out.fN.total();
+	ft             = mem.ft;
+	isSliding      = out.tang.yielded;
+	rollingMoment  = mem.rolling;
+	isRolling      = out.roll.yielded;
+	ftViscous      = out.ftViscous;
+	rollingViscous = out.rollingViscous;
 }
 
 // ---------------------------------------------------------------- plain equations for Python
@@ -178,6 +165,8 @@ Real CohPowderLaw::timeStep(Real safety, Real mMin, Real rMin, Real kn, Real kt,
 
 void CohPowderGuard::action()
 {
+	for (const auto& e : scene->engines) // a CohPowderEngine2D runs the checks itself, on its own arrays (checkScene, motionVerdict)
+		if (!e->dead && dynamic_cast<const CohPowderEngine2D*>(e.get())) return;
 	if (lastCheck >= 0 && scene->iter - lastCheck < checkPeriod) return;
 	lastCheck = scene->iter;
 	checkScene();
@@ -252,27 +241,34 @@ void CohPowderGuard::checkScene()
 
 void CohPowderGuard::checkMotion() const
 {
+	const bool cellOk  = !scene->isPeriodic || (scene->cell->hSize.allFinite() && scene->cell->hSize.determinant() > 0);
+	const Matrix3r velGrad = scene->isPeriodic ? scene->cell->velGrad : Matrix3r::Zero();
+	Real       kinetic = 0;
+	long       n       = 0;
+	Body::id_t bad     = -1;
+	if (cellOk)
+		for (const auto& b : *scene->bodies) {
+			if (!b || !dynamic_cast<const CohPowderMat*>(b->material.get())) continue;
+			const State& s = *b->state;
+			if (!s.pos.allFinite() || !s.vel.allFinite() || !s.angVel.allFinite()) {
+				bad = b->getId();
+				break;
+			}
+			const Vector3r v = s.vel - velGrad * s.pos;
+			kinetic += 0.5 * (s.mass * v.squaredNorm() + s.inertia[2] * s.angVel[2] * s.angVel[2]);
+			++n;
+		}
+	motionVerdict(cellOk, bad, kinetic, n);
+}
+
+void CohPowderGuard::motionVerdict(bool cellOk, Body::id_t nonFinite, Real kinetic, long n) const
+{
 	const std::string who = "CohPowderGuard";
-	Matrix3r          velGrad = Matrix3r::Zero();
-	if (scene->isPeriodic) {
-		const Matrix3r& h = scene->cell->hSize;
-		if (!h.allFinite() || !(h.determinant() > 0))
-			throw std::runtime_error(who + ": the periodic cell diverged or collapsed at iteration " + std::to_string(scene->iter));
-		velGrad = scene->cell->velGrad;
-	}
-	Real kinetic = 0;
-	long n       = 0;
-	for (const auto& b : *scene->bodies) {
-		if (!b || !dynamic_cast<const CohPowderMat*>(b->material.get())) continue;
-		const State& s = *b->state;
-		if (!s.pos.allFinite() || !s.vel.allFinite() || !s.angVel.allFinite())
-			throw std::runtime_error(
-			        who + ": body " + std::to_string(b->getId()) + " has a non-finite position or velocity at iteration " + std::to_string(scene->iter)
-			        + " (the run diverged)");
-		const Vector3r v = s.vel - velGrad * s.pos;
-		kinetic += 0.5 * (s.mass * v.squaredNorm() + s.inertia[2] * s.angVel[2] * s.angVel[2]);
-		++n;
-	}
+	if (!cellOk) throw std::runtime_error(who + ": the periodic cell diverged or collapsed at iteration " + std::to_string(scene->iter));
+	if (nonFinite >= 0)
+		throw std::runtime_error(
+		        who + ": body " + std::to_string(nonFinite) + " has a non-finite position or velocity at iteration " + std::to_string(scene->iter)
+		        + " (the run diverged)");
 	if (n > 0 && kinetic / n > maxKineticEnergy)
 		throw std::runtime_error(
 		        who + ": kinetic energy per grain " + str(kinetic / n) + " exceeds maxKineticEnergy = " + str(maxKineticEnergy) + " at iteration "

@@ -21,6 +21,7 @@
 #include <pkg/dem/FrictPhys.hpp>
 #include <pkg/dem/ScGeom.hpp>
 #include <lib/high-precision/Constants.hpp>
+#include "CohPowderLaw.hpp"
 
 namespace yade {
 
@@ -28,6 +29,8 @@ class CohPowderMat : public Material {
 public:
 	virtual ~CohPowderMat() = default;
 	void postLoad(CohPowderMat&);
+	//! the law's values, as the plain functions of CohPowderLaw.hpp take them
+	cohpowder::MaterialValues values() const;
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(CohPowderMat,Material,
 		"Material of the cohesive powder of [Gilabert2008]_ (section II B), for disks in the xy plane. "
@@ -65,6 +68,11 @@ REGISTER_SERIALIZABLE(CohPowderMat);
 class CohPowderPhys : public FrictPhys {
 public:
 	virtual ~CohPowderPhys() = default;
+	//! the constants, as the plain functions of CohPowderLaw.hpp take them, and back
+	cohpowder::PairConstants constants() const;
+	void                     setConstants(const cohpowder::PairConstants& c);
+	//! the memory and the readable parts of one step of the law at gap h (not normalForce and shearForce, which need n)
+	void setState(Real h, const cohpowder::PairMemory& mem, const cohpowder::PairLoad& out);
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(CohPowderPhys,FrictPhys,
 		"Interaction of :yref:`Law2_ScGeom_CohPowderPhys_Planar`. The constants come from :yref:`Ip2_CohPowderMat_CohPowderMat_CohPowderPhys`: "
@@ -202,14 +210,20 @@ public:
 REGISTER_SERIALIZABLE(CohPowderLaw);
 
 class CohPowderGuard : public GlobalEngine {
-	void checkScene();
 	void checkMotion() const;
 
 public:
 	void action() override;
+	//! The scene checks (planar disks of a CohPowderMat, the time-step rule, the detection factors); throws
+	void checkScene();
+	//! The verdict of the motion checks on what was measured: cellOk (finite, positive volume), the first body whose
+	//! state is not finite (-1: none), the kinetic energy of the n disks (velocities relative to the cell's affine field).
+	void motionVerdict(bool cellOk, Body::id_t nonFinite, Real kinetic, long n) const;
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(CohPowderGuard,GlobalEngine,
-		"Guard of a scene using :yref:`Law2_ScGeom_CohPowderPhys_Planar`; put it after the :yref:`InteractionLoop`. "
+		"Guard of a scene using :yref:`Law2_ScGeom_CohPowderPhys_Planar`; put it after the :yref:`InteractionLoop` "
+		"(or after a :yref:`CohPowderEngine2D`, which then runs these checks itself on its own arrays, at its first step after "
+		"Python had the scene and every checkPeriod steps). "
 		"At its first run and then every :yref:`checkPeriod<CohPowderGuard.checkPeriod>` steps it stops the simulation with a clear error "
 		"(a Python RuntimeError from O.run/O.wait) when:\n\n"
 		"* the scene is not planar: a body with a :yref:`CohPowderMat` is not a :yref:`Sphere`, does not block the DOFs 'zXY', "

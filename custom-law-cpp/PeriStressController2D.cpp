@@ -72,10 +72,18 @@ Vector2r PeriStressController2D::diagonalStress() const
 
 void PeriStressController2D::action()
 {
+	if (drivenIter == scene->iter) return; // a CohPowderEngine2D drove it in this step, with the stress of its own contacts
+	drive(diagonalStress());
+}
+
+void PeriStressController2D::drive(const Vector2r& currentStress)
+{
+	drivenIter = scene->iter;
 	if (!scene->isPeriodic) throw std::runtime_error("PeriStressController2D: the scene is not periodic");
 	if (!(mass > 0)) throw std::runtime_error("PeriStressController2D: mass must be set (> 0)");
 	const Vector3r cellSize = scene->cell->getSize();
-	if (maxBodySpan[0] <= 0) {
+	if (!spanMeasured) { // once (bodies without bounds, as under CohPowderEngine2D, leave it zero)
+		spanMeasured = true;
 		for (const auto& b : *scene->bodies) {
 			if (!b || !b->bound) continue;
 			for (int i = 0; i < 3; i++)
@@ -85,7 +93,7 @@ void PeriStressController2D::action()
 	for (int i = 0; i < 3; i++)
 		if (2.1 * maxBodySpan[i] > cellSize[i])
 			throw std::runtime_error("PeriStressController2D: the cell is smaller than 2.1 times the largest body span (it collapsed)");
-	stress = diagonalStress();
+	stress = currentStress;
 	for (int axis = 0; axis < 2; axis++) {
 		Real&      rate       = scene->cell->velGrad(axis, axis);
 		const Real dampFactor = 1 - growDamping * math::sign(rate * (goal[axis] - stress[axis]));

@@ -51,6 +51,12 @@ public:
 	void action() override;
 	//! YADE's 3D stress (sum over interactions of F2 (x) (x1 - x2), divided by the cell volume), x and y components
 	Vector2r diagonalStress() const;
+	//! One step of the cell's equations of motion under the stress `currentStress` [F/L^2] (YADE's convention): what
+	//! action() does with diagonalStress(); CohPowderEngine2D calls it with the stress of its own contacts, and
+	//! action() then does nothing in that step.
+	void drive(const Vector2r& currentStress);
+	long drivenIter   = -1;    //!< the step of the last drive (not saved)
+	bool spanMeasured = false; //!< maxBodySpan was measured (not saved: measured again after a load)
 	// clang-format off
 	YADE_CLASS_BASE_DOC_ATTRS(PeriStressController2D,GlobalEngine,
 		"Stress control of the two in-plane lengths of a periodic cell (dynamic cell), the out-of-plane length fixed; "
@@ -65,7 +71,8 @@ public:
 		"(the periodic collider's limit; a cell already smaller is an error). These are the equations of :yref:`PeriTriaxController` "
 		"with ``dynCell=True``, ``stressMask=0b011`` and a zero strain goal along z, in the same floating-point order. "
 		"The stress sum is taken from a :yref:`DiagonalStressCb` of the InteractionLoop when there is one (it saves a second "
-		"pass over the interactions), otherwise computed here.",
+		"pass over the interactions), otherwise computed here; a :yref:`CohPowderEngine2D` drives the controller itself in "
+		"the middle of its step, with the stress of its own contacts (this engine's action then does nothing).",
 		((Vector2r,goal,Vector2r::Zero(),,"Stress goal :math:`g` of the x and y axes, YADE's convention (force per area of the 3D cell, tension positive) [F/L^2]."))
 		((Vector2r,maxStrainRate,Vector2r::Zero(),,"Largest absolute strain rate of each axis [1/T]."))
 		((Real,mass,NaN,,"Cell mass :math:`M` of the equation of motion [F T^2/L^3 per unit strain rate, as PeriTriaxController.mass]; must be set, > 0."))

@@ -27,6 +27,26 @@ from yade import O  # noqa: E402
 YADE_EXECUTABLE = PREFIX / "bin" / "yade"
 
 
+@pytest.fixture(params=["flat", "yade"])
+def each_engine(request, monkeypatch):
+    """Run a test on each set of engines (scene.ENGINES): CohPowderEngine2D and the plugin's engines on YADE's
+    containers, as the scenes it builds take scene.DEFAULT_ENGINE; mark a module with
+    `pytestmark = pytest.mark.usefixtures("each_engine")`."""
+    import scene
+
+    monkeypatch.setattr(scene, "DEFAULT_ENGINE", request.param)
+    return request.param
+
+
+@pytest.fixture
+def yade_engines(monkeypatch):
+    """Scenes built without naming an engine get the plugin's engines on YADE's containers (the modules that test those
+    engines against YADE's stock ones: `pytestmark = pytest.mark.usefixtures("yade_engines")`)."""
+    import scene
+
+    monkeypatch.setattr(scene, "DEFAULT_ENGINE", "yade")
+
+
 @pytest.fixture(autouse=True)
 def fresh_scene():
     O.reset()

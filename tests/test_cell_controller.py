@@ -9,12 +9,15 @@ import preparation
 import scene
 from params import ContactLaw, Loading, Preparation
 
+#: these tests are of the engines on YADE's containers (conftest.yade_engines)
+pytestmark = pytest.mark.usefixtures("yade_engines")
+
 
 def compress(reference: bool, steps: int = 20000, callback: bool = True):
     """A 120-disk fluid (Phi 0.36) under P* = 0.1 from rest: the cell shrinks at its strain-rate
     limit (I_a = 0.5, ten times the study's, and a light cell, to be quick), contacts form, the stress passes the
     goal (the cell's equation of motion acts)."""
-    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3, engine="yade")
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
     compression.set_pressure(0.1, loading)
     if not callback:  # the controller sums its stress in a second pass over the interactions
@@ -51,7 +54,7 @@ def test_the_stress_summed_during_the_interaction_loop_gives_the_second_passs_tr
 
 
 def test_the_stress_callback_is_idle_while_the_cell_is_fixed():
-    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3, engine="yade")
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)  # the controller idle (dead)
     cb = next(e for e in O.engines if isinstance(e, InteractionLoop)).callbacks[0]
     compression.advance(10)
@@ -98,7 +101,7 @@ def test_disks_passing_through_each_other_stop_the_stage_with_a_clear_message():
     stops once Phi exceeds what any packing of these disks reaches, instead of going on with overlapping disks."""
     from yade.wrapper import InsertionSortCollider
 
-    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3, engine="yade")
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
     compression.advance(10)
     next(e for e in O.engines if isinstance(e, InsertionSortCollider)).dead = True

@@ -8,6 +8,9 @@ from yade.wrapper import Bo1_Sphere_Aabb, Ig2_Sphere_Sphere_ScGeom
 import twodisks as td
 from params import ContactLaw
 
+#: every test on both engines (conftest.each_engine)
+pytestmark = pytest.mark.usefixtures("each_engine")
+
 
 def run_expecting(message):
     with pytest.raises(RuntimeError, match=message):
@@ -48,7 +51,8 @@ def test_a_time_step_above_the_rule_is_refused_before_any_step():
     assert O.iter == 0
 
 
-def test_detection_shorter_than_the_adhesion_range_is_refused():
+@pytest.mark.parametrize("each_engine", ["yade"], indirect=True)  # CohPowderEngine2D detects by the law's range itself
+def test_detection_shorter_than_the_adhesion_range_is_refused(each_engine):
     law = ContactLaw()
     td.pair(law, 5e-4)
     for e in O.engines:

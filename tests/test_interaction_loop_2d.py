@@ -4,6 +4,7 @@ the same bits for the trajectory and every contact's memory, in a periodic cell 
 with functors it does not know (it hands the step to InteractionLoop); with and without its skipping of the
 far pairs (non-real interactions that cannot have come in range since a visit found them out of range)."""
 import numpy as np
+import pytest
 from yade import O
 from yade.wrapper import ForceEngine, InteractionLoop, InteractionLoop2D
 
@@ -12,6 +13,9 @@ import preparation
 import scene
 import twodisks
 from params import ContactLaw, Loading, Preparation
+
+#: these tests are of the engines on YADE's containers (conftest.yade_engines)
+pytestmark = pytest.mark.usefixtures("yade_engines")
 
 
 def use_yades_loop() -> None:
@@ -35,7 +39,7 @@ def compress(yade_loop: bool, steps: int = 20000, yade_engines: bool = False, pu
     with YADE's loop (same functors and callback), or with scene.yade_engines (YADE's loop and integrator);
     push: a ForceEngine pushes ten disks before the loop runs; skip_far: InteractionLoop2D.skipFarPairs;
     stats: filled with the loop's far_skips and the steps the collider ran (InteractionLoop's steps)."""
-    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3, engine="yade")
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
     compression.set_pressure(0.1, loading)
     assert any(type(e) is InteractionLoop2D for e in O.engines)
@@ -167,7 +171,7 @@ def test_a_step_with_other_functors_is_interactionloops_own():
             O.bodies.append(b)
         O.bodies[0].state.vel = (0.1, 0.02, 0)  # hits disk 1 after 1000 steps, off-centre
         loop = kind([Ig2_Sphere_Sphere_ScGeom()], [Ip2_FrictMat_FrictMat_FrictPhys()], [Law2_ScGeom_FrictPhys_CundallStrack()])
-        O.engines = [e for e in scene.engines(ContactLaw(cohesive=False), 0.5) if not isinstance(e, InteractionLoop) and e.label != "guard"]
+        O.engines = [e for e in scene.engines(ContactLaw(cohesive=False), 0.5, engine="yade") if not isinstance(e, InteractionLoop) and e.label != "guard"]
         O.engines = O.engines[:2] + [loop] + O.engines[2:]
         O.dt = 1e-4
         O.run(3000, True)

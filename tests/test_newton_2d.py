@@ -11,11 +11,14 @@ import compression
 import preparation
 from params import ContactLaw, Loading, Preparation
 
+#: these tests are of the engines on YADE's containers (conftest.yade_engines)
+pytestmark = pytest.mark.usefixtures("yade_engines")
+
 
 def compress(yade_newton: bool, steps: int = 20000, damping: float = 0.0):
     """The cell-controller test's scene: a 120-disk fluid compressed to P* = 0.1 from rest, with the integrator's
     Cundall damping `damping`."""
-    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3)
+    law, loading = ContactLaw(mur_over_a=0.005), Loading(i_a=0.5, cell_mass=1e-3, engine="yade")
     preparation.fluid_scene(law, Preparation(kind="type1", n=120, seed=11), loading)
     compression.set_pressure(0.1, loading)
     assert isinstance(O.engines[-1], NewtonIntegrator2D)
@@ -118,7 +121,7 @@ def test_after_the_upgrade_the_collider_still_finds_new_contacts(tmp_path):
             scene.upgrade_engines()
         collider = next(e for e in O.engines if isinstance(e, InsertionSortCollider))
         runs_before = collider.numAction
-        compression.set_pressure(1.0, Loading(i_a=0.5, cell_mass=1e-3))
+        compression.set_pressure(1.0, Loading(i_a=0.5, cell_mass=1e-3, engine="yade"))
         compression.advance(16000)
         runs.append((np.array([tuple(b.state.pos) for b in O.bodies]), sum(1 for i in O.interactions if i.isReal), collider.numAction - runs_before))
     assert runs[0][2] > 1000 and abs(runs[1][2] - runs[0][2]) <= 1  # the collider ran as often (once more or less: it looks for the integrator again)

@@ -76,7 +76,7 @@ def test_the_energy_check_would_see_an_unstable_time_step():
     """The invariant above can fail: with the guard relaxed, a step far beyond the rule gains energy."""
     law = ContactLaw(e_n=1.0, mu=0.0)  # no dissipation to mask the instability
     dense_packing(law, safety=2.0)
-    O.engines[3].maxSafety = 10.0  # the guard would refuse this step; here we want to see why
+    next(e for e in O.engines if e.label == "guard").maxSafety = 10.0  # the guard would refuse this step; here we want to see why
     td.steps(1)
     e0 = total_energy(law)
     td.steps(300)

@@ -1,4 +1,5 @@
 """The project's own parameter tables: every row valid, and every special row's scene accepted by the guard."""
+import dataclasses
 from pathlib import Path
 
 import pytest
@@ -7,6 +8,7 @@ from yade import O
 import preparation
 import twodisks as td
 from conftest import ROOT
+from params import Loading
 from table import check_table
 
 TABLES = sorted((ROOT / "yade-scripts" / "tables").glob("*.table"))
@@ -45,6 +47,9 @@ def test_the_first_compression_rows_are_the_gels_sample_but_for_the_compressions
     gel = json.loads((ROOT / "results" / "special-n1400" / "t2RR-large-ld" / "parameters.json").read_text())
     for row in check_table(ROOT / "yade-scripts" / "tables" / "first-compression.table"):
         mine = json.loads(json.dumps(parameters(row)))
-        differ = {(part, k) for part in ("law", "preparation", "loading") for k in mine[part] if mine[part][k] != gel[part].get(k)}
+        # a parameter added since the gel ran counts at its default (as study.py takes it)
+        default = json.loads(json.dumps({"loading": dataclasses.asdict(Loading())}))["loading"]
+        differ = {(part, k) for part in ("law", "preparation", "loading") for k in mine[part]
+                  if mine[part][k] != gel[part].get(k, default.get(k) if part == "loading" else None)}
         assert differ <= {("loading", "i_a"), ("loading", "quench_time"), ("loading", "program")}, (row.description, differ)
         assert row.loading.program == "preparation" and row.loading.quench_time > 1000

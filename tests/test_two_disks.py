@@ -9,6 +9,9 @@ from yade import O, Vector3
 import twodisks as td
 from params import ContactLaw
 
+#: every test on both engines (conftest.each_engine)
+pytestmark = pytest.mark.usefixtures("each_engine")
+
 
 def test_force_gap_curve_in_a_scene_matches_the_law():
     law = ContactLaw()

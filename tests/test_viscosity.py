@@ -3,12 +3,15 @@ import math
 
 import pytest
 from yade import O, Vector3
-from yade.wrapper import CohPowderLaw, NewtonIntegrator
+from yade.wrapper import CohPowderLaw
 
 import compression
 import scene
 import twodisks as td
 from params import ContactLaw, damping_ratio
+
+#: every test on both engines (conftest.each_engine)
+pytestmark = pytest.mark.usefixtures("each_engine")
 
 
 def bonded_pair(law, e_t=1.0, e_r=1.0, kr_viscous=0.0):
@@ -190,7 +193,7 @@ def test_the_quench_switches_the_local_damping_and_the_viscosities_on_and_a_new_
 
     law = ContactLaw(mur_over_a=0.005)
     phys = bonded_pair(law)
-    newton = next(e for e in O.engines if isinstance(e, NewtonIntegrator))
+    newton = scene.integrator()
     loading = Loading(quench_local_damping=0.3)
     compression.quench(loading, True)
     assert newton.damping == 0.3 and phys.ct > 0 and phys.cr > 0

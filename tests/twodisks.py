@@ -45,9 +45,8 @@ def reduced_mass(i1: int, i2: int) -> float:
 
 
 def steps(n: int) -> None:
-    """n time steps, in this thread (O.run's worker thread costs more than a small scene's step)."""
-    for _ in range(n):
-        O.step()
+    """n time steps, in this thread (scene.steps: O.run's worker thread costs more than a small scene's step)."""
+    scene.steps(n)
 
 
 def run_until(condition, max_steps: int) -> int:

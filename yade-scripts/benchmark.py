@@ -246,7 +246,11 @@ neigh_modify delay 0
 fix 1 all nve/sphere disc
 fix 2 all enforce2d
 timestep {dt}
-thermo 100000
+compute touching all contact/atom
+compute contacts all reduce sum c_touching
+thermo_style custom step c_contacts
+thermo_modify norm no
+thermo {steps}
 run 100
 run {steps}
 """)
@@ -256,7 +260,10 @@ run {steps}
     if out.returncode != 0 or not loops:
         return dict(error=(out.stderr or text)[-500:])
     seconds = float(loops[-1].split()[3])
-    return dict(steps_s=steps / seconds, version=text.splitlines()[0] if text else "")
+    lines = text.splitlines()
+    last = lines[lines.index(loops[-1]) - 1].split()  # the thermo line of the last step: step, the sum over the disks of their contacts
+    contacts = int(round(float(last[1]) / 2)) if len(last) == 2 else None
+    return dict(steps_s=steps / seconds, contacts=contacts, version=lines[0] if lines else "")
 
 
 #: the parts of the benchmark, in the order they run

@@ -23,7 +23,7 @@ import math
 import time
 
 from yade import O
-from yade.wrapper import CohPowderLaw, NewtonIntegrator, PeriStressController2D, PeriTriaxController
+from yade.wrapper import CohPowderLaw, PeriStressController2D, PeriTriaxController
 
 import history
 import measure
@@ -119,11 +119,9 @@ def set_viscosity(zeta_t: float, zeta_r: float, kr_viscous: float = 0.0) -> None
 
 
 def set_local_damping(d: float) -> None:
-    """Cundall's non-viscous damping d of the integrator (NewtonIntegrator.damping; Loading.quench_local_damping).
-    NewtonIntegrator2D's planar path applies it as YADE's NewtonIntegrator does (tests/test_newton_2d.py)."""
-    for e in O.engines:
-        if isinstance(e, NewtonIntegrator):
-            e.damping = d
+    """Cundall's non-viscous damping d of the integrator (Loading.quench_local_damping): NewtonIntegrator.damping, or
+    CohPowderEngine2D.damping, which both apply it as YADE's NewtonIntegrator does (tests/test_newton_2d.py)."""
+    scene.integrator().damping = d
 
 
 def quench(loading: Loading, on: bool) -> None:
@@ -142,16 +140,16 @@ def fix_cell() -> None:
 
 
 def advance(steps: int, hook=None) -> None:
-    """`steps` time steps in this thread: O.run(n, True) costs about 40 ms per call
-    (the hand-over to YADE's worker thread), more than a small scene's thousand steps.
+    """`steps` time steps in this thread (scene.steps: O.run(n, True) costs about 40 ms per call, the hand-over to
+    YADE's worker thread, more than a small scene's thousand steps).
     hook: an object with `every` (steps) and a call, made after each step at which
     O.iter is a multiple of hook.every (history.ContactHistory)."""
     if hook is None:
-        for _ in range(steps):
-            O.step()
+        scene.steps(steps)
         return
-    for _ in range(steps):
-        O.step()
+    end = O.iter + steps
+    while O.iter < end:
+        scene.steps(min(end - O.iter, hook.every - O.iter % hook.every))
         if O.iter % hook.every == 0:
             hook()
 

@@ -177,6 +177,9 @@ class Preparation:
         _check(self.first_pressure > 0, f"first_pressure must be > 0, got {self.first_pressure}")
 
 
+#: the engines that can step a scene (Loading.engine; yade-scripts/scene.py builds them)
+ENGINES = ("flat", "yade")
+
 PROGRAMS = ("preparation", "loading", "consolidation", "moist_tamping", "reload")
 
 #: the paper's pressure step factor on loading (section II D 2)
@@ -314,6 +317,12 @@ class Loading:
                     residuals within a few tolerances all along).  The paper sets
                     this intermediate state aside (section II C); the stage ends
                     equilibrated or at this budget, and its summary row says which.
+    engine          which engines step the scene: "flat", the plugin's CohPowderEngine2D (the
+                    whole step on flat arrays of its own, YADE's containers written when
+                    Python reads them); "yade", the plugin's engines on YADE's containers
+                    (InteractionLoop2D, NewtonIntegrator2D, YADE's collider).  The same law
+                    and equations of motion, the contact forces summed in another order:
+                    numerics, not physics (docs/engines.md).
     """
 
     program: str = "consolidation"
@@ -345,6 +354,7 @@ class Loading:
     history_at: float | None = None
     history_interval: float = 0.16
     pause_interval: float = 0.0
+    engine: str = "flat"
 
     def __post_init__(self) -> None:
         _check(self.program in PROGRAMS, f"program must be one of {', '.join(PROGRAMS)}, got {self.program!r}")
@@ -372,6 +382,7 @@ class Loading:
         _check(isinstance(self.stop_free_spins, bool), f"stop_free_spins must be True or False, got {self.stop_free_spins!r}")
         _check(self.history_at is None or self.history_at >= 0, f"history_at must be >= 0, got {self.history_at}")
         _check(self.pause_interval >= 0, f"pause_interval must be >= 0 (0: no pauses), got {self.pause_interval}")
+        _check(self.engine in ENGINES, f"engine must be one of {', '.join(ENGINES)}, got {self.engine!r}")
         for name in ("history_interval", "tol_force", "tol_moment", "tol_stress", "tol_kinetic", "check_interval", "max_stage_time", "aggregation_time", "p0_time", "quench_time"):
             _check(getattr(self, name) > 0, f"{name} must be > 0, got {getattr(self, name)}")
 

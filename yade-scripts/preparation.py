@@ -43,7 +43,7 @@ def disk_scene(law: ContactLaw, loading: Loading, box, positions, radii):
     mat = scene.material(law)
     for (x, y), r in zip(positions, radii):
         scene.add_disk(float(x), float(y), float(r), mat)
-    O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)])
+    O.engines = scene.engines(law, R_MIN, extra=[compression.controller(loading)], engine=loading.engine)
     O.dt = law.time_step(loading.dt_safety, R_MIN)
     return mat
 

@@ -39,6 +39,7 @@ from yade import Matrix3, O, Vector3
 
 import compression
 import preparation
+import scene
 from params import ContactLaw, Loading
 
 #: arrays a state file must hold for a rebuild
@@ -104,8 +105,8 @@ def scene_from_state(path, law: ContactLaw, loading: Loading) -> dict:
     for b in O.bodies:
         b.state.blockedDOFs = "xyzXYZ"
     O.cell.velGrad = grad
-    next(e for e in O.engines if e.label == "newton").prevVelGrad = grad
-    O.step()
+    scene.integrator().prevVelGrad = grad
+    scene.steps(1)
     for b, dofs, (vx, vy), w in zip(O.bodies, blocked, s.get("vel_fluctuation", s["vel"]), s["spin"]):
         b.state.blockedDOFs = dofs
         b.state.vel = Vector3(float(vx), float(vy), 0) + grad * b.state.pos  # YADE's affine field at the disk's position

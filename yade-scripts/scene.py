@@ -4,7 +4,9 @@ Only what a scene needs is put in it: distant detection only with adhesion (the
 law skips the rolling spring by itself when mu_R = 0), no numerical damping in
 the integrator (the contact viscosity is the only dissipation), and always the
 CohPowderGuard, which refuses a non-planar scene or a time step that breaks
-the rule, and stops a run that diverges.
+the rule, and stops a run that diverges.  Two sets of engines run the same law
+(ENGINES): CohPowderEngine2D, the default, on flat arrays of its own, and the
+plugin's engines on YADE's containers.
 """
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ from pathlib import Path
 from yade import Matrix3, O, utils
 from yade.wrapper import (
     Bo1_Sphere_Aabb,
+    CohPowderEngine2D,
     CohPowderGuard,
     CohPowderMat,
     DiagonalStressCb,
@@ -31,7 +34,7 @@ from yade.wrapper import (
     PeriTriaxController,
 )
 
-from params import ContactLaw
+from params import ENGINES, ContactLaw
 
 
 def material(law: ContactLaw) -> CohPowderMat:
@@ -55,8 +58,25 @@ def add_disk(x: float, y: float, radius: float, mat: CohPowderMat, fixed_dofs: s
     return O.bodies.append(b)
 
 
-def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, max_kinetic_energy: float = math.inf) -> list:
-    """The engine list of a CohPowder scene; extra engines run after the guard, before the integrator."""
+#: the engine of a scene built without naming one (tests set it to run a suite on either)
+DEFAULT_ENGINE = "flat"
+
+#: Verlet skin of CohPowderEngine2D [a]: its list holds the pairs whose perimeters are closer than the law's range plus this
+SKIN = 0.05
+
+
+def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, max_kinetic_energy: float = math.inf,
+            engine: str | None = None) -> list:
+    """The engine list of a CohPowder scene; extra engines (the cell controller) run after the guard, before the
+    integrator.  engine (Loading.engine; DEFAULT_ENGINE if None): "flat", CohPowderEngine2D, the whole step on flat
+    arrays of its own; "yade", the plugin's engines on YADE's containers (InsertionSortCollider, InteractionLoop2D,
+    NewtonIntegrator2D)."""
+    engine = DEFAULT_ENGINE if engine is None else engine
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}, got {engine!r}")
+    guard = CohPowderGuard(label="guard", checkPeriod=check_period, maxKineticEnergy=max_kinetic_energy)
+    if engine == "flat":
+        return [CohPowderEngine2D(label="engine", skin=SKIN), guard, *extra]
     f = law.detection_factor(r_min)
     bo1 = Bo1_Sphere_Aabb(aabbEnlargeFactor=f) if law.cohesive else Bo1_Sphere_Aabb()
     ig2 = Ig2_Sphere_Sphere_ScGeom(interactionDetectionFactor=f) if law.cohesive else Ig2_Sphere_Sphere_ScGeom()
@@ -65,10 +85,31 @@ def engines(law: ContactLaw, r_min: float, extra=(), check_period: int = 100, ma
         InsertionSortCollider([bo1], verletDist=VERLET_DISTANCE),
         InteractionLoop2D([ig2], [Ip2_CohPowderMat_CohPowderMat_CohPowderPhys()], [Law2_ScGeom_CohPowderPhys_Planar()],
                           callbacks=[DiagonalStressCb()]),
-        CohPowderGuard(label="guard", checkPeriod=check_period, maxKineticEnergy=max_kinetic_energy),
+        guard,
         *extra,
         NewtonIntegrator2D(damping=0.0, gravity=(0, 0, 0), label="newton"),
     ]
+
+
+def integrator():
+    """The engine that moves the disks: CohPowderEngine2D, or a NewtonIntegrator (its damping and prevVelGrad)."""
+    return next(e for e in O.engines if isinstance(e, (CohPowderEngine2D, NewtonIntegrator)))
+
+
+def flat_engine():
+    """The scene's live CohPowderEngine2D, or None."""
+    return next((e for e in O.engines if isinstance(e, CohPowderEngine2D) and not e.dead), None)
+
+
+def steps(n: int) -> None:
+    """n time steps in this thread: CohPowderEngine2D.advance (YADE's containers written after the last step only),
+    or n calls of O.step."""
+    engine = flat_engine()
+    if engine is not None:
+        engine.advance(n)
+        return
+    for _ in range(n):
+        O.step()
 
 
 def upgrade_engines() -> list[str]:
@@ -109,11 +150,42 @@ def upgrade_engines() -> list[str]:
     return changed
 
 
+
+def use_engines(law: ContactLaw, engine: str, r_min: float) -> list[str]:
+    """Give the current scene (a loaded checkpoint) the engines of `engine` (one of ENGINES).  "yade": upgrade_engines
+    (the same trajectory bit for bit).  "flat": CohPowderEngine2D in place of the resetter, collider, loop and
+    integrator, keeping the cell controller (upgraded), the guard and the integrator's state (damping, the previous
+    velocity gradient): the same physics, summed in another order.  Returns what was changed ([] if nothing)."""
+    if engine == "yade":
+        if flat_engine() is not None:
+            raise ValueError("use_engines: this scene runs on CohPowderEngine2D; build it anew (restore.py) for YADE's containers")
+        return upgrade_engines()
+    changed = [] if flat_engine() is not None else upgrade_engines()
+    old = list(O.engines)
+    if flat_engine() is not None:
+        return changed
+    control = [e for e in old if isinstance(e, PeriStressController2D)]
+    guard = next(e for e in old if isinstance(e, CohPowderGuard))
+    new = engines(law, r_min, extra=control, engine="flat")
+    new[1] = guard  # the same object, its settings and its last check
+    integrator_state(next(e for e in old if isinstance(e, NewtonIntegrator)), new[0])
+    O.engines = new
+    return changed + [f"{', '.join(type(e).__name__ for e in old)} replaced by {', '.join(type(e).__name__ for e in new)}"]
+
+
+def integrator_state(source, target) -> None:
+    """What an integrator keeps between steps (Cundall's damping, the previous velocity gradient, for YADE's the
+    largest velocity its collider reads), from source to target (either a NewtonIntegrator or a CohPowderEngine2D)."""
+    target.damping, target.prevVelGrad = source.damping, source.prevVelGrad
+    if isinstance(source, NewtonIntegrator) and isinstance(target, NewtonIntegrator):
+        target.maxVelocitySq, target.warnNoForceReset = source.maxVelocitySq, source.warnNoForceReset
+
+
 def yade_engines() -> list[str]:
-    """The reverse of upgrade_engines for the loop and the integrator, for benchmarks and tests: YADE's
-    InteractionLoop (the same functors, without DiagonalStressCb: the cell's controller then sums its stress in
-    a second pass, as YADE's PeriTriaxController does) and YADE's NewtonIntegrator.  The same trajectory; the
-    controller stays the plugin's, which the stage functions of compression.py drive.  Returns what was changed."""
+    """YADE's stock InteractionLoop (the same functors, without DiagonalStressCb: the cell's controller then sums its
+    stress in a second pass, as YADE's PeriTriaxController does) and NewtonIntegrator in place of the plugin's, for
+    benchmarks and tests: the same trajectory.  The controller stays the plugin's, which the stage functions of
+    compression.py drive.  Returns what was changed."""
     changed = []
     engines = list(O.engines)
     for k, e in enumerate(engines):
@@ -125,7 +197,7 @@ def yade_engines() -> list[str]:
             engines[k] = integrator_like(e, NewtonIntegrator)
             changed.append("NewtonIntegrator2D replaced by NewtonIntegrator")
     O.engines = engines
-    for c in O.engines:  # as in upgrade_engines: the collider finds the new integrator at its next run
+    for c in O.engines:  # the collider finds the new integrator at its next run
         if isinstance(c, InsertionSortCollider):
             c.newton = None
     return changed

@@ -71,8 +71,8 @@ def sample_folder(table, row: Row) -> Path:
 SUMMARY_COLUMNS = (
     "stage", "parent", "branch", "pressure", "p_star", "p_over_kn", "f0", "phi", "z", "z_contacts", "n_distant",
     "res_force", "res_moment", "res_stress", "res_kinetic", "f1", "equilibrated",
-    "steps", "sim_time", "wall_time_s", "check_wall_s", "max_rate_over_limit", "iter", "cell_l1", "cell_l2",
-    "git", "plugin", "yade", "threads", "start",
+    "steps", "sim_time", "wall_time_s", "cpu_s", "check_wall_s", "max_rate_over_limit", "iter", "cell_l1", "cell_l2",
+    "git", "plugin", "yade", "threads", "engine", "start",
 )
 
 
@@ -426,7 +426,7 @@ class Study:
         if checkpoint.is_file():
             try:
                 O.load(str(checkpoint))
-                for change in scene.upgrade_engines():  # the same trajectory, faster
+                for change in scene.use_engines(self.row.law, self.row.loading.engine, preparation.R_MIN):
                     self.log(f"  {checkpoint.name}: {change}")
                 return "checkpoint"
             except RuntimeError as e:  # YADE's binary archives follow the classes' layout
@@ -449,15 +449,17 @@ class Study:
         record = self._resume_pause(stage)
         if record is not None:
             start, iter0, time0, wall_before = (record["study"][k] for k in ("start", "iter0", "time0", "wall_s"))
+            cpu_before = record["study"].get("cpu_s", math.nan)  # absent from the pauses of older revisions
             resume = record["loop"]
             self.log(f"  resumed from its pause at iteration {O.iter} ({O.iter - iter0} steps, {wall_before:.0f} s in)")
         else:
             start, resume = self._start_from(stage), None
-            iter0, time0, wall_before = O.iter, O.time, 0.0
+            iter0, time0, wall_before, cpu_before = O.iter, O.time, 0.0, 0.0
             self.progress_file.unlink(missing_ok=True)  # an earlier attempt's, whose pause is gone: the stage starts anew
-        wall0 = time.time()
+        wall0, cpu0 = time.time(), time.process_time()
         compression.reset_stage_records()
-        study_state = lambda: dict(start=start, iter0=iter0, time0=time0, wall_s=wall_before + time.time() - wall0)  # noqa: E731
+        study_state = lambda: dict(start=start, iter0=iter0, time0=time0, wall_s=wall_before + time.time() - wall0,  # noqa: E731
+                                   cpu_s=cpu_before + time.process_time() - cpu0)
         pauses = pause.Pauses(pause_file if self.row.loading.pause_interval > 0 else None, resume, deadline, study_state,
                               saved=lambda record: self._paused(stage, record))
         try:
@@ -471,6 +473,7 @@ class Study:
         wall = wall_before + time.time() - wall0
         row = self._summary_row(stage, res, O.iter - iter0, O.time - time0, wall)
         row["start"] = start
+        row["cpu_s"] = round(cpu_before + time.process_time() - cpu0, 2)  # the process's CPU time, every thread's
         scene.save(self.checkpoint(stage.name))
         export.write(self.state_file(stage.name), meta=dict(parameters(self.row), stage=row))
         self._append(row)
@@ -545,7 +548,8 @@ class Study:
                    phi=measure.solid_fraction(), **measure.coordination(),
                    steps=steps, sim_time=sim_time, wall_time_s=round(wall, 2), check_wall_s=round(compression.check_time["s"], 2),
                    max_rate_over_limit=compression.max_rate_over_limit(), iter=O.iter, cell_l1=h[0, 0], cell_l2=h[1, 1],
-                   git=git_revision(), plugin=plugin_build(), yade=yade_version(), threads=int(O.numThreads))
+                   git=git_revision(), plugin=plugin_build(), yade=yade_version(), threads=int(O.numThreads),
+                   engine=self.row.loading.engine)
         if res is None:
             row.update(res_force=math.nan, res_moment=math.nan, res_stress=math.nan, res_kinetic=math.nan, f1=math.nan, equilibrated="")
         else:
