@@ -230,3 +230,34 @@ def test_a_checkpoint_of_the_engines_on_yades_containers_carries_on_under_cohpow
     scene.steps(1000)
     assert sum(1 for i in O.interactions if i.isReal) > 20
     assert np.abs(np.array([tuple(b.state.pos) for b in O.bodies]) - under_yade).max() < 1e-11
+
+
+def test_a_stage_rerun_on_both_engines_ends_within_the_spread_of_its_reruns():
+    """The default sample's loading step P* = 0.1334 -> 0.1778 (stage 10) rerun from its committed state file on each
+    engine: both equilibrated (section II D 1: the stress at its goal), their Phi and z apart by no more than the
+    spread of the same step rerun with time steps changed by 1e-6 (make one-step: chaos alone moves the result)."""
+    import pandas as pd
+
+    import measure
+    import restore
+    from conftest import ROOT
+    from table import law_and_loading
+
+    runs = pd.read_csv(ROOT / "results" / "one-step" / "t2RR-n300-09-load-p0.1334-dt_safety" / "runs.csv")
+    replicas = runs[(runs.value - 0.1).abs() <= 2.5e-7]
+    assert len(replicas) >= 4
+    state = ROOT / runs.state.iloc[0]
+    meta = restore.read(state)[1]
+    ends = {}
+    for engine in scene.ENGINES:
+        O.reset()
+        law, loading = law_and_loading(meta, engine=engine)
+        restore.scene_from_state(state, law, loading)
+        res = compression.equilibrate(float(runs.p_to.iloc[0]), loading, f"on {engine}")
+        assert res.equilibrated(compression.tolerances(loading))
+        ends[engine] = (measure.solid_fraction(), measure.coordination()["z"])
+    (phi_flat, z_flat), (phi_yade, z_yade) = ends["flat"], ends["yade"]
+    print(f"Phi {phi_flat:.4f} (flat), {phi_yade:.4f} (yade); z {z_flat:.3f}, {z_yade:.3f}; the reruns' Phi "
+          f"{replicas.phi.min():.4f}-{replicas.phi.max():.4f}, z {replicas.z.min():.3f}-{replicas.z.max():.3f}")
+    assert abs(phi_flat - phi_yade) <= replicas.phi.max() - replicas.phi.min()
+    assert abs(z_flat - z_yade) <= replicas.z.max() - replicas.z.min()
