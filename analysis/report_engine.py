@@ -56,6 +56,7 @@ def section(df: pd.DataFrame) -> list[str]:
         mine = [figures[s][1][key] for s in flat]
         physical = key.startswith(("phi", "z"))
         dev = ", ".join(f"{(m - ref.mean()) / ref.std(ddof=1):+.1f}" for m in mine) if physical and ref.std(ddof=1) > 0 else ""
-        lines.append(f"| {label} | {ref.mean() * scale:.{digits}f} +- {ref.std(ddof=1) * scale:.{digits}f} ({ref.min() * scale:.{digits}f}-"
-                     f"{ref.max() * scale:.{digits}f}) | " + " | ".join(f"{m * scale:.{digits}f}" for m in mine) + f" | {dev} |")
+        theirs = (f"{ref.mean() * scale:.{digits}f} +- {ref.std(ddof=1) * scale:.{digits}f} ({ref.min() * scale:.{digits}f}-"
+                  f"{ref.max() * scale:.{digits}f})") if np.isfinite(ref).all() else "not recorded"
+        lines.append(f"| {label} | {theirs} | " + " | ".join(f"{m * scale:.{digits}f}" for m in mine) + f" | {dev} |")
     return lines

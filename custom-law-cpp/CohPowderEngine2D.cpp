@@ -279,24 +279,21 @@ void CohPowderEngine2D::forces(bool record, Real& sxx, Real& syy)
 			default: pairLoop<true, true, true>(p0, p1, load, sx, sy);
 		}
 	};
-	std::fill(disks.load.begin(), disks.load.end(), Disks::Load {});
 	if (T == 1) {
 		buffers.clear();
+		std::fill(disks.load.begin(), disks.load.end(), Disks::Load {});
 		run(0, M, disks.load.data(), sxx, syy);
 		return;
 	}
 	buffers.resize(T);
-	std::vector<Real> partial(2 * T, 0);
+	partial.assign(2 * T, 0);
 #ifdef YADE_OPENMP
 #pragma omp parallel num_threads(T)
 	{
-		const int    t    = omp_get_thread_num();
-		Disks::Load* load = disks.load.data();
-		if (t > 0) { // threads but the first sum into buffers of their own
-			buffers[t].assign(N, Disks::Load {});
-			load = buffers[t].data();
-		}
-		run(threadStart[t], threadStart[t + 1], load, partial[2 * t], partial[2 * t + 1]);
+		const int t = omp_get_thread_num();
+		auto&     own = t == 0 ? disks.load : buffers[t]; // threads but the first sum into buffers of their own
+		own.assign(N, Disks::Load {});
+		run(threadStart[t], threadStart[t + 1], own.data(), partial[2 * t], partial[2 * t + 1]);
 	}
 #endif
 	for (int t = 0; t < T; t++) // in thread order: deterministic for T

@@ -86,6 +86,7 @@ private:
 	std::vector<uint16_t>                 materialPair; //!< params index of each pair of materials (a * nMaterials + b)
 	std::vector<std::vector<Disks::Load>> buffers;      //!< per thread but the first: its sums of the disks' loads
 	std::vector<long>                     threadStart;  //!< the pairs of thread k: [threadStart[k], threadStart[k + 1])
+	std::vector<Real>                     partial;      //!< per thread: its stress sums
 	planar::Cell2                         cell0;        //!< the cell at the last list build
 	Real  rangeMax = 0;       //!< the largest range of the law over the materials' pairs [L]
 	Real  rCut     = 0;       //!< the largest cut-off of a pair, 2 max r + rangeMax [L]
