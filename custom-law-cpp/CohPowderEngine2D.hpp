@@ -54,6 +54,8 @@ public:
 		Real     ft = 0, gapRate = 0, cn = 0; //!< the law's memory T [F], dh/dt [L/T], and c_N [F T/L]
 	};
 	enum : uint8_t { ACTIVE = 1, CONTACT = 2 };
+	//! Disks::dofs: the degrees of freedom a disk has blocked, and whether Cundall's damping acts on it
+	enum : uint8_t { BLOCK_X = 1, BLOCK_Y = 2, BLOCK_RZ = 4, BLOCK_ALL = 8, DAMPED = 16 };
 	//! A pair's branch from i to j's image [L], its length d [L] and 1/d, for the law's loop
 	struct Geometry {
 		Real dx, dy, d, inv;

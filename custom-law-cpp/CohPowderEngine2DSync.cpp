@@ -21,7 +21,6 @@ namespace {
 	{
 		return std::tie(a.i, a.j, a.cx, a.cy) < std::tie(b.i, b.j, b.cx, b.cy);
 	}
-	enum : uint8_t { BLOCK_X = 1, BLOCK_Y = 2, BLOCK_RZ = 4, BLOCK_ALL = 8, DAMPED = 16 };
 }
 
 // ---------------------------------------------------------------- pull
