@@ -138,12 +138,9 @@ void CohPowderEngine2D::readCell()
 bool CohPowderEngine2D::listExpired() const
 {
 	Real sigma = 1;
-	if (cellNow.periodic) { // F = H H0^-1
-		const Real det = cell0.det();
-		const Real i00 = cell0.h11 / det, i01 = -cell0.h01 / det, i10 = -cell0.h10 / det, i11 = cell0.h00 / det;
-		const Real f00 = cellNow.h00 * i00 + cellNow.h01 * i10, f01 = cellNow.h00 * i01 + cellNow.h01 * i11;
-		const Real f10 = cellNow.h10 * i00 + cellNow.h11 * i10, f11 = cellNow.h10 * i01 + cellNow.h11 * i11;
-		sigma          = planar::smallestStretch(f00, f01, f10, f11);
+	if (cellNow.periodic) {
+		const planar::Cell2 F = cellNow.times(cell0.inverse()); // the map from the cell at the build to this one
+		sigma                 = planar::smallestStretch(F.h00, F.h01, F.h10, F.h11);
 	}
 	return !planar::listHolds(skin, rCut, sigma, maxMove);
 }

@@ -1,7 +1,8 @@
 // The time step of a planar CohPowder scene on flat arrays: the work of ForceResetter, a collider,
 // InteractionLoop (Ig2_Sphere_Sphere_ScGeom, Ip2_CohPowderMat_CohPowderMat_CohPowderPhys,
 // Law2_ScGeom_CohPowderPhys_Planar, DiagonalStressCb) and NewtonIntegrator2D in one engine that keeps
-// the disks in arrays (structure of arrays) and the pairs in a Verlet list of its own.
+// the disks in flat arrays (what the force loop reads of a disk in one cache line) and the pairs in a
+// Verlet list of its own.
 //
 // The physics is CohPowderLaw.hpp's: the same pairConstants, pairStep and planar leapfrog; the cell is
 // driven through PeriStressController2D::drive and the checks of CohPowderGuard are the guard's.
@@ -90,7 +91,7 @@ private:
 	std::vector<long>                     threadStart;  //!< the pairs of thread k: [threadStart[k], threadStart[k + 1])
 	std::vector<Real>                     partial;      //!< per thread: its stress sums
 	planar::Cell2                         cell0;        //!< the cell at the last list build
-	Real  rangeMax = 0;       //!< the largest range of the law over the materials' pairs [L]
+	Real  rangeMax = 0;       //!< the largest range of the law over the constants of params [L]
 	Real  rCut     = 0;       //!< the largest cut-off of a pair, 2 max r + rangeMax [L]
 	Real  maxMove  = 0;       //!< the largest distance of a disk from where the cell's map takes its position at the build [L]
 	bool  rollingOn = false;  //!< some constants have a rolling spring (K_R > 0)
@@ -153,6 +154,8 @@ private:
 	//! the arrays into YADE's containers (with the record of this step, or without: recomputed geometry)
 	void publish(bool withRecord);
 	void publishInteraction(long p, const Record& rec);
+	//! take interaction I out of YADE's container
+	void unpublish(const shared_ptr<Interaction>& I);
 	//! whether this step is the last before Python may read the scene
 	bool lastBeforePython() const;
 

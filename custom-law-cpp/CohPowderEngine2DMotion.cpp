@@ -49,11 +49,9 @@ void CohPowderEngine2D::integrate()
 	Leapfrog c { dt, damping, -0.5 * (dL(0, 1) - dL(1, 0)), L(0, 0), L(0, 1), L(1, 0), L(1, 1), dL(0, 0), dL(0, 1), dL(1, 0), dL(1, 1), 1, 0, 0, 1,
 		     periodic, periodic && cell.homoDeform, periodic && cell.homoDeform > 1, damping != 0 };
 	if (periodic) { // the map from the cell at the list build to the next step's (Cell::integrateAndUpdate), for the list's bound
-		const Matrix3r hNext = cell.hSize + (dt * cell.velGrad) * cell.hSize;
-		const Real     det = cell0.det();
-		const Real     i00 = cell0.h11 / det, i01 = -cell0.h01 / det, i10 = -cell0.h10 / det, i11 = cell0.h00 / det;
-		c.f00 = hNext(0, 0) * i00 + hNext(0, 1) * i10, c.f01 = hNext(0, 0) * i01 + hNext(0, 1) * i11;
-		c.f10 = hNext(1, 0) * i00 + hNext(1, 1) * i10, c.f11 = hNext(1, 0) * i01 + hNext(1, 1) * i11;
+		const Matrix3r      h = cell.hSize + (dt * cell.velGrad) * cell.hSize;
+		const planar::Cell2 F = planar::Cell2 { true, h(0, 0), h(0, 1), h(1, 0), h(1, 1) }.times(cell0.inverse());
+		c.f00 = F.h00, c.f01 = F.h01, c.f10 = F.h10, c.f11 = F.h11;
 	}
 	const long N = disks.size();
 	const int  T = threadCount();

@@ -163,7 +163,7 @@ std::vector<CohPowderEngine2D::Carried> CohPowderEngine2D::pullInteractions()
 		out.push_back(std::move(c));
 	}
 	for (const auto& I : erase)
-		scene->interactions->erase(I->getId1(), I->getId2(), I->linIx);
+		unpublish(I);
 	std::sort(out.begin(), out.end(), [](const Carried& a, const Carried& b) { return before(a.pair, b.pair); });
 	return out;
 }
@@ -220,6 +220,8 @@ void CohPowderEngine2D::rebuild(std::vector<Carried> carried, bool pulled)
 
 // ---------------------------------------------------------------- publish
 
+void CohPowderEngine2D::unpublish(const shared_ptr<Interaction>& I) { scene->interactions->erase(I->getId1(), I->getId2(), I->linIx); }
+
 CohPowderEngine2D::Record CohPowderEngine2D::staticRecord(long k) const
 {
 	const Pair&          p = pairs[k];
@@ -253,7 +255,7 @@ void CohPowderEngine2D::publish(bool withRecord)
 	}
 	scene->forces.sync();
 	for (const auto& I : toErase)
-		scene->interactions->erase(I->getId1(), I->getId2(), I->linIx);
+		unpublish(I);
 	toErase.clear();
 	long active = 0;
 	for (long k = 0; k < long(pairs.size()); k++) {
@@ -261,7 +263,7 @@ void CohPowderEngine2D::publish(bool withRecord)
 			publishInteraction(k, withRecord ? records[k] : staticRecord(k));
 			active++;
 		} else if (yade[k]) {
-			scene->interactions->erase(yade[k]->getId1(), yade[k]->getId2(), yade[k]->linIx);
+			unpublish(yade[k]);
 			yade[k].reset();
 		}
 	}

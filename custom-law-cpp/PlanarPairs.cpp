@@ -59,10 +59,9 @@ namespace planar {
 		Bins              bins;
 		if (cell.periodic) {
 			if (!(cell.minHeight() > 2 * cut)) return false;
-			const Real det = cell.det();
-			const Real i00 = cell.h11 / det, i01 = -cell.h01 / det, i10 = -cell.h10 / det, i11 = cell.h00 / det;
+			const Cell2 inv = cell.inverse();
 			for (long k = 0; k < n; k++) {
-				const Real s1 = i00 * x[k] + i01 * y[k], s2 = i10 * x[k] + i11 * y[k];
+				const Real s1 = inv.h00 * x[k] + inv.h01 * y[k], s2 = inv.h10 * x[k] + inv.h11 * y[k];
 				fl1[k] = long(std::floor(s1));
 				fl2[k] = long(std::floor(s2));
 				t1[k]  = s1 - Real(fl1[k]);

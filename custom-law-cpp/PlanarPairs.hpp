@@ -24,6 +24,16 @@ namespace planar {
 		Real height1() const { return math::abs(det()) / sqrt(h01 * h01 + h11 * h11); }
 		Real height2() const { return math::abs(det()) / sqrt(h00 * h00 + h10 * h10); }
 		Real minHeight() const { return math::min(height1(), height2()); }
+		//! the inverse matrix, and the product of this one by m (as matrices; `periodic` is this one's)
+		Cell2 inverse() const
+		{
+			const Real d = det();
+			return Cell2 { periodic, h11 / d, -h01 / d, -h10 / d, h00 / d };
+		}
+		Cell2 times(const Cell2& m) const
+		{
+			return Cell2 { periodic, h00 * m.h00 + h01 * m.h10, h00 * m.h01 + h01 * m.h11, h10 * m.h00 + h11 * m.h10, h10 * m.h01 + h11 * m.h11 };
+		}
 	};
 
 	//! A pair of disks and the image of the second (see the file's head)

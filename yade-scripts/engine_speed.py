@@ -115,15 +115,14 @@ def measure(state: Path, steps: int, rounds: int, folder: Path, tmp: Path) -> di
                plugin=plugin_build(), yade=yade_version(), machine_cores=os.cpu_count(), date=time.strftime("%Y-%m-%d %H:%M"),
                load_average_start=os.getloadavg()[0], lammps_steps=LAMMPS_STEPS, sizes={})
     with np.load(state) as z:
-        meta = json.loads(str(z["meta"]))
-        base = {k: z[k] for k in ("pos", "radius", "cell")}
+        base = {k: z[k] for k in ("pos", "radius", "vel", "cell")}
+        base["meta"] = json.loads(str(z["meta"]))
     for nx, ny in TILES:
         path = tiled_state(state, nx, ny, tmp / f"tiled-{nx}x{ny}.npz")
         n = len(base["radius"]) * nx * ny
         k = max(300, steps // (nx * ny))
         print(f"N = {n}: both engines and LAMMPS, {rounds} alternated rounds of {k} steps ({LAMMPS_STEPS} for LAMMPS) ...", flush=True)
-        tiles = dict(pos=np.concatenate([base["pos"] + np.array((i, j)) * base["cell"] for i in range(nx) for j in range(ny)]),
-                     radius=np.tile(base["radius"], nx * ny), cell=base["cell"] * (nx, ny), meta=meta)
+        tiles = benchmark.tiled(base, nx, ny)
         runs, lammps = {"flat": [], "yade": []}, []
         for _ in range(rounds):
             for engine in runs:

@@ -150,7 +150,6 @@ def upgrade_engines() -> list[str]:
     return changed
 
 
-
 def use_engines(law: ContactLaw, engine: str, r_min: float) -> list[str]:
     """Give the current scene (a loaded checkpoint) the engines of `engine` (one of ENGINES).  "yade": upgrade_engines
     (the same trajectory bit for bit).  "flat": CohPowderEngine2D in place of the resetter, collider, loop and
@@ -160,25 +159,17 @@ def use_engines(law: ContactLaw, engine: str, r_min: float) -> list[str]:
         if flat_engine() is not None:
             raise ValueError("use_engines: this scene runs on CohPowderEngine2D; build it anew (restore.py) for YADE's containers")
         return upgrade_engines()
-    changed = [] if flat_engine() is not None else upgrade_engines()
-    old = list(O.engines)
     if flat_engine() is not None:
-        return changed
+        return []
+    changed = upgrade_engines()
+    old = list(O.engines)
     control = [e for e in old if isinstance(e, PeriStressController2D)]
-    guard = next(e for e in old if isinstance(e, CohPowderGuard))
     new = engines(law, r_min, extra=control, engine="flat")
-    new[1] = guard  # the same object, its settings and its last check
-    integrator_state(next(e for e in old if isinstance(e, NewtonIntegrator)), new[0])
+    new[1] = next(e for e in old if isinstance(e, CohPowderGuard))  # the same object, its settings and its last check
+    newton = next(e for e in old if isinstance(e, NewtonIntegrator))
+    new[0].damping, new[0].prevVelGrad = newton.damping, newton.prevVelGrad
     O.engines = new
     return changed + [f"{', '.join(type(e).__name__ for e in old)} replaced by {', '.join(type(e).__name__ for e in new)}"]
-
-
-def integrator_state(source, target) -> None:
-    """What an integrator keeps between steps (Cundall's damping, the previous velocity gradient, for YADE's the
-    largest velocity its collider reads), from source to target (either a NewtonIntegrator or a CohPowderEngine2D)."""
-    target.damping, target.prevVelGrad = source.damping, source.prevVelGrad
-    if isinstance(source, NewtonIntegrator) and isinstance(target, NewtonIntegrator):
-        target.maxVelocitySq, target.warnNoForceReset = source.maxVelocitySq, source.warnNoForceReset
 
 
 def yade_engines() -> list[str]:
